@@ -1,0 +1,26 @@
+# Prediction of the maximum penetration of a circular intruder from its early trajectory:
+# DEM campaign (LIGGGHTS) -> trajectories -> features -> Ridge / Random Forest -> figures -> report.
+# Thin on purpose: the rules live in workflow/rules/, the logic in workflow/penetration/.
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/features.smk"
+include: "workflow/rules/models.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        report=REPORT_PDF,
+        figures=FIGURE_FILES,
+        sweep=f"{RESULTS}/models/sweep.csv",

@@ -1,0 +1,167 @@
+"""Loading and checking the workflow configuration (config.yaml).
+
+The JSON schema in workflow/schemas/config.schema.yaml checks types, ranges and key names;
+`check_consistency` adds the rules that tie several keys together. Both run before any job, so
+a bad value is reported with the key that holds it, never by a failed simulation.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
+
+
+class ConfigError(ValueError):
+    """A configuration value that cannot be used; the message names the key."""
+
+
+def load_schema() -> dict:
+    with open(SCHEMA_PATH) as stream:
+        return yaml.safe_load(stream)
+
+
+def _fill_defaults(instance: Any, schema: dict) -> None:
+    """Insert schema defaults for missing keys, recursively (objects only)."""
+    if not isinstance(instance, dict) or schema.get("type") != "object":
+        return
+    for key, sub in schema.get("properties", {}).items():
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if key in instance:
+            _fill_defaults(instance[key], sub)
+
+
+def _key_path(error: jsonschema.ValidationError) -> str:
+    return ".".join(str(part) for part in error.absolute_path) or "(top level)"
+
+
+def validate(config: dict) -> dict:
+    """Return a copy of `config` with defaults filled, or raise ConfigError naming the key."""
+    schema = load_schema()
+    config = copy.deepcopy(config)
+    _fill_defaults(config, schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path])
+    if errors:
+        lines = []
+        for error in errors:
+            allowed = error.schema.get("description")
+            hint = f" (allowed: {allowed})" if allowed else ""
+            lines.append(f"config key '{_key_path(error)}': {error.message}{hint}")
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+    check_consistency(config)
+    return config
+
+
+def load_config(path: str | Path, overrides: dict | None = None) -> dict:
+    """Read a YAML config file, apply nested `overrides`, validate and fill defaults."""
+    with open(path) as stream:
+        config = yaml.safe_load(stream) or {}
+    if overrides:
+        _merge(config, overrides)
+    return validate(config)
+
+
+def _merge(base: dict, extra: dict) -> None:
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
+
+
+def steps_of(duration_s: float, timestep_s: float, key: str) -> int:
+    """Whole number of time steps in `duration_s`; ConfigError if it is not a whole number."""
+    steps = duration_s / timestep_s
+    whole = round(steps)
+    if whole < 1 or not math.isclose(steps, whole, rel_tol=1e-9, abs_tol=1e-9):
+        raise ConfigError(
+            f"config key '{key}' = {duration_s} s is not a whole number of time steps "
+            f"(simulation.timestep_s = {timestep_s} s)"
+        )
+    return whole
+
+
+def step_counts(config: dict) -> dict[str, int]:
+    """Durations of config converted to step counts (the decks count in steps).
+
+    Only the sections present are converted, so a rule that receives part of the config
+    (e.g. the settle, which has no `drop` section) still gets its counts.
+    """
+    sim = config["simulation"]
+    dt = sim["timestep_s"]
+    counts = {
+        "output_steps": steps_of(sim["output_interval_s"], dt, "simulation.output_interval_s"),
+        "check_steps": steps_of(sim["timestep_check_interval_s"], dt, "simulation.timestep_check_interval_s"),
+    }
+    if "drop" in config:
+        drop = config["drop"]
+        counts["block_steps"] = steps_of(drop["block_time_s"], dt, "drop.block_time_s")
+        counts["snapshot_steps"] = steps_of(drop["snapshot_time_s"], dt, "drop.snapshot_time_s")
+        counts["samples_per_block"] = counts["block_steps"] // counts["output_steps"]
+    if "bed" in config:
+        bed = config["bed"]
+        counts["settle_check_steps"] = steps_of(bed["check_interval_s"], dt, "bed.check_interval_s")
+        counts["settle_max_checks"] = max(1, math.ceil(bed["max_settle_time_s"] / bed["check_interval_s"]))
+    return counts
+
+
+def _require(condition: bool, message: str) -> None:
+    if not condition:
+        raise ConfigError(message)
+
+
+def check_consistency(config: dict) -> None:
+    """Rules that involve several keys. Raises ConfigError naming the keys."""
+    bed, drop, camp, feat, sim = (config[k] for k in ("bed", "drop", "campaign", "features", "simulation"))
+    counts = step_counts(config)
+    _require(counts["block_steps"] % counts["output_steps"] == 0,
+             "config key 'drop.block_time_s' must be a whole number of 'simulation.output_interval_s'")
+    _require(counts["snapshot_steps"] % counts["output_steps"] == 0,
+             "config key 'drop.snapshot_time_s' must be a whole number of 'simulation.output_interval_s'")
+    _require(camp["density_min_kg_m3"] < camp["density_max_kg_m3"],
+             f"config keys 'campaign.density_min_kg_m3' ({camp['density_min_kg_m3']}) must be "
+             f"smaller than 'campaign.density_max_kg_m3' ({camp['density_max_kg_m3']})")
+    _require(bed["insert_height_m"] <= bed["box_y_m"],
+             "config key 'bed.insert_height_m' must not exceed 'bed.box_y_m'")
+    _require(bed["ke_threshold_rest_J"] <= bed["ke_threshold_paper_J"],
+             "config key 'bed.ke_threshold_rest_J' must not exceed 'bed.ke_threshold_paper_J'")
+    _require(2 * drop["intruder_radius_m"] < bed["box_x_m"],
+             "config key 'drop.intruder_radius_m': the intruder must fit between the walls (2R < bed.box_x_m)")
+    x0 = drop.get("intruder_x0_m")
+    if x0 is not None:
+        _require(drop["intruder_radius_m"] < x0 < bed["box_x_m"] - drop["intruder_radius_m"],
+                 "config key 'drop.intruder_x0_m' must keep the intruder inside the box")
+    max_drop_time = drop["max_blocks"] * drop["block_time_s"]
+    windows = list(feat["windows_s"]) + [feat["main_window_s"]]
+    for key, frac in (("early_subwindow_fraction", feat["early_subwindow_fraction"]),
+                      ("late_subwindow_fraction", feat["late_subwindow_fraction"])):
+        _require(frac[0] < frac[1],
+                 f"config key 'features.{key}' = {frac}: the start must be smaller than the end "
+                 "(fractions of T_MAX in [0, 1])")
+    for window in windows:
+        _require(window <= max_drop_time,
+                 f"config key 'features.windows_s' / 'features.main_window_s': T_MAX = {window} s is "
+                 f"longer than a drop can run (drop.max_blocks * drop.block_time_s = {max_drop_time} s)")
+        for key in ("early_subwindow_fraction", "late_subwindow_fraction"):
+            lo, hi = feat[key]
+            rows = (hi - lo) * window / sim["output_interval_s"]
+            _require(rows >= 2 - 1e-9,
+                     f"config key 'features.{key}': at T_MAX = {window} s the sub-window spans fewer "
+                     "than 3 trajectory rows; a slope needs more (widen it or lower simulation.output_interval_s)")
+    ms_labels = [round(w * 1000) for w in windows]
+    for window, label in zip(windows, ms_labels):
+        _require(math.isclose(window * 1000, label, abs_tol=1e-6),
+                 f"config key 'features.windows_s': {window} s is not a whole number of milliseconds")
+    models = config["models"]
+    n_drops = camp["size"] + len(camp.get("extra_densities_kg_m3", []))
+    n_test = math.ceil(models["test_fraction"] * n_drops)
+    _require(n_drops - n_test >= models["cv_folds"],
+             f"config keys 'campaign.size' ({camp['size']}) and 'models.cv_folds' ({models['cv_folds']}): "
+             f"{n_drops - n_test} training drops cannot fill {models['cv_folds']} folds")

@@ -1,0 +1,41 @@
+# Shared set-up of every rule file: config validation, the campaign's densities, helpers.
+import os
+import sys
+from pathlib import Path
+
+from snakemake.utils import validate
+
+PACKAGE_PARENT = Path(workflow.basedir) / "workflow"
+# Scripts run in their own interpreter: give them the package through PYTHONPATH.
+sys.path.insert(0, str(PACKAGE_PARENT))
+os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PACKAGE_PARENT), os.environ.get("PYTHONPATH")]))
+
+from penetration.campaign import DENSITY_KEY_PATTERN, campaign_table
+from penetration.config import check_consistency
+
+validate(config, schema="../schemas/config.schema.yaml")
+check_consistency(config)
+
+RESULTS = config["results_dir"]
+DECKS = Path(workflow.basedir) / "decks"
+CAMPAIGN = campaign_table(config["campaign"])
+DENSITY_KEYS = list(CAMPAIGN["density_key"])
+MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
+
+
+wildcard_constraints:
+    density_key=DENSITY_KEY_PATTERN,
+
+
+def package_files(*names):
+    """Package modules a script imports: listed as inputs, since Snakemake does not track imports."""
+    return [str(PACKAGE_PARENT / "penetration" / f"{name}.py") for name in ("__init__", *names)]
+
+
+def config_sections(*names):
+    """The named config sections, passed as params so that a change to them reruns the rule."""
+    return {name: config[name] for name in names}
+
+
+def window_ms(window_s):
+    return round(window_s * 1000)

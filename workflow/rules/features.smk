@@ -1,0 +1,35 @@
+# From raw drop output to the dataset: parsed trajectories, labels, contact times, features.
+
+
+rule parse_trajectory:
+    input:
+        raw=rules.drop.output.trajectory,
+        code=package_files("trajectory", "dumps", "runtime"),
+    output:
+        trajectory=f"{RESULTS}/trajectories/rho_{{density_key}}.csv.gz",
+    params:
+        output_interval_s=config["simulation"]["output_interval_s"],
+    log:
+        f"{RESULTS}/logs/parse/rho_{{density_key}}.log",
+    script:
+        "../scripts/parse_trajectory.py"
+
+
+rule build_dataset:
+    input:
+        campaign=rules.sample_densities.output.table,
+        grains=rules.settle_bed.output.grains,
+        bed=rules.settle_bed.output.meta,
+        trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=DENSITY_KEYS),
+        stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
+        code=package_files("dataset", "features", "trajectory", "runtime"),
+    output:
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        summary=f"{RESULTS}/dataset/summary.json",
+    params:
+        settings=config_sections("features", "simulation", "drop"),
+    log:
+        f"{RESULTS}/logs/build_dataset.log",
+    script:
+        "../scripts/build_dataset.py"

@@ -1,0 +1,72 @@
+# Simulation: draw the densities, settle the bed once, drop the intruder once per density.
+
+SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
+
+
+rule sample_densities:
+    output:
+        table=f"{RESULTS}/campaign/densities.csv",
+    params:
+        campaign=config["campaign"],
+    log:
+        f"{RESULTS}/logs/sample_densities.log",
+    input:
+        code=package_files("campaign", "runtime"),
+    script:
+        "../scripts/sample_densities.py"
+
+
+rule settle_bed:
+    input:
+        deck=DECKS / "in.settle",
+        common=DECKS / "common.in",
+        code=package_files("liggghts", "dumps", "config", "runtime"),
+    output:
+        restart=f"{RESULTS}/bed/bed.restart",
+        grains=f"{RESULTS}/bed/grains.csv",
+        meta=f"{RESULTS}/bed/bed.json",
+    params:
+        settings=config_sections(*SIMULATION_SECTIONS),
+    log:
+        liggghts=f"{RESULTS}/logs/settle.log",
+        runner=f"{RESULTS}/logs/settle.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/settle.tsv"
+    resources:
+        runtime=30,
+        mem_mb=1000,
+    script:
+        "../scripts/settle_bed.py"
+
+
+rule drop:
+    input:
+        restart=rules.settle_bed.output.restart,
+        grains=rules.settle_bed.output.grains,
+        meta=rules.settle_bed.output.meta,
+        deck=DECKS / "in.drop",
+        common=DECKS / "common.in",
+        code=package_files("liggghts", "dumps", "config", "runtime", "campaign"),
+    output:
+        trajectory=f"{RESULTS}/drops/rho_{{density_key}}/trajectory.txt",
+        blocks=f"{RESULTS}/drops/rho_{{density_key}}/blocks.txt",
+        snapshot_mid=f"{RESULTS}/drops/rho_{{density_key}}/snapshot_050ms.csv",
+        snapshot_final=f"{RESULTS}/drops/rho_{{density_key}}/snapshot_final.csv",
+        stop=f"{RESULTS}/drops/rho_{{density_key}}/stop.json",
+    params:
+        settings=config_sections(*SIMULATION_SECTIONS, "drop"),
+    log:
+        liggghts=f"{RESULTS}/logs/drops/rho_{{density_key}}.log",
+        runner=f"{RESULTS}/logs/drops/rho_{{density_key}}.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv"
+    resources:
+        runtime=90,
+        mem_mb=1000,
+    script:
+        "../scripts/run_drop.py"
+
+
+rule simulations:
+    input:
+        expand(rules.drop.output.stop, density_key=DENSITY_KEYS),

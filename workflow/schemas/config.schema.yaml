@@ -1,0 +1,149 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Configuration of the intruder-penetration workflow. SI units throughout. Every object
+  rejects unknown keys, so a misspelled key is an error rather than a silently ignored one.
+  Cross-field rules (min < max, windows inside a drop, ...) are checked in penetration/config.py.
+type: object
+additionalProperties: false
+required: [bed, material, simulation, drop, campaign, features, models]
+properties:
+  results_dir:
+    type: string
+    default: results
+    pattern: "^[A-Za-z0-9_./-]+$"
+    description: folder of every artifact, relative to the working directory
+  liggghts:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      executable:
+        type: string
+        default: liggghts
+        pattern: "^[A-Za-z0-9_./-]+$"
+        description: LIGGGHTS binary (Debian's package installs /usr/bin/liggghts)
+  bed:
+    type: object
+    additionalProperties: false
+    required: [box_x_m, box_y_m, grain_count, grain_density_kg_m3, grain_diameter_mean_m,
+               grain_diameter_relative_spread, size_classes, insert_height_m, seed,
+               ke_threshold_paper_J, ke_threshold_rest_J, check_interval_s, max_settle_time_s]
+    properties:
+      box_x_m: {type: number, exclusiveMinimum: 0, description: box width (walls at x = 0 and x = box_x_m)}
+      box_y_m: {type: number, exclusiveMinimum: 0, description: box height (bottom wall at y = 0)}
+      box_z_half_m: {type: number, exclusiveMinimum: 0, default: 0.005, description: half thickness of the 3D box that holds the single layer}
+      grain_count: {type: integer, minimum: 1, description: number of grains inserted}
+      grain_density_kg_m3: {type: number, exclusiveMinimum: 0, description: EPS grain density}
+      grain_diameter_mean_m: {type: number, exclusiveMinimum: 0}
+      grain_diameter_relative_spread: {type: number, minimum: 0, exclusiveMaximum: 1, description: "diameters uniform in mean*(1 +- spread)"}
+      size_classes: {type: integer, minimum: 1, maximum: 50, description: number of equally spaced, equally likely diameters that discretise the uniform distribution}
+      insert_height_m: {type: number, exclusiveMinimum: 0, description: top of the region the grains are inserted into}
+      seed: {type: integer, minimum: 10001, description: "base seed; LIGGGHTS needs primes > 10000, the next primes from here are used"}
+      ke_threshold_paper_J: {type: number, exclusiveMinimum: 0, description: "the paper's settled criterion KE_total < 1e-9 J"}
+      ke_threshold_rest_J: {type: number, exclusiveMinimum: 0, description: "settling goes on until KE_total < this, so the bed is static"}
+      check_interval_s: {type: number, exclusiveMinimum: 0, description: how often the kinetic energy is checked}
+      max_settle_time_s: {type: number, exclusiveMinimum: 0, description: safety cap; reaching it fails the settle}
+  material:
+    type: object
+    additionalProperties: false
+    required: [youngs_modulus_Pa, poisson_ratio, restitution, friction, characteristic_velocity_m_s]
+    properties:
+      youngs_modulus_Pa: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: "LIGGGHTS refuses > 1e+9 Pa in SI without hard_particles"}
+      poisson_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+      restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
+      friction: {type: number, minimum: 0}
+      characteristic_velocity_m_s: {type: number, exclusiveMinimum: 0, description: reference speed from which the Hooke stiffness is derived}
+  simulation:
+    type: object
+    additionalProperties: false
+    required: [timestep_s, gravity_m_s2, output_interval_s]
+    properties:
+      timestep_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
+      gravity_m_s2: {type: number, exclusiveMinimum: 0, description: "gravitational acceleration, along -y"}
+      output_interval_s: {type: number, exclusiveMinimum: 0, maximum: 5.0e-4, description: "one trajectory row per interval (at most 0.5 ms)"}
+      neighbor_skin_m: {type: number, exclusiveMinimum: 0, default: 5.0e-4}
+      timestep_check_interval_s: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: interval of fix check/timestep/gran and thermo output}
+  drop:
+    type: object
+    additionalProperties: false
+    required: [intruder_radius_m, placement, gap_m, block_time_s, stop_speed_m_s, max_blocks]
+    properties:
+      intruder_radius_m: {type: number, exclusiveMinimum: 0}
+      intruder_x0_m: {type: [number, "null"], default: null, description: release x; null = box centre}
+      placement: {enum: [gap, absolute], description: "gap: y0 = y_sup + R + gap_m; absolute: y0 = absolute_y0_m"}
+      gap_m: {type: number, minimum: 0}
+      absolute_y0_m: {type: number, exclusiveMinimum: 0, default: 0.116388, description: "the paper's y0"}
+      block_time_s: {type: number, exclusiveMinimum: 0, description: "length of one block (the paper: 50 000 steps)"}
+      stop_speed_m_s: {type: number, exclusiveMinimum: 0, description: a drop stops after a block whose mean intruder speed is below this}
+      max_blocks: {type: integer, minimum: 1, description: safety cap on blocks}
+      snapshot_time_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: time of the mid-drop bed snapshot}
+      capped_drops: {enum: [exclude, keep], default: exclude, description: whether drops that reach max_blocks enter the models}
+  campaign:
+    type: object
+    additionalProperties: false
+    required: [size, density_min_kg_m3, density_max_kg_m3, seed]
+    properties:
+      size: {type: integer, minimum: 1, description: number of densities drawn}
+      density_min_kg_m3: {type: number, exclusiveMinimum: 0}
+      density_max_kg_m3: {type: number, exclusiveMinimum: 0}
+      seed: {type: integer, minimum: 0, description: seed of the density draw (numpy default_rng)}
+      extra_densities_kg_m3:
+        type: array
+        default: []
+        items: {type: number, exclusiveMinimum: 0}
+        description: densities run in addition to the drawn ones
+  features:
+    type: object
+    additionalProperties: false
+    required: [windows_s, main_window_s, early_subwindow_fraction, late_subwindow_fraction, free_fall_tolerance_m]
+    properties:
+      windows_s:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        description: feature windows T_MAX
+      main_window_s: {type: number, exclusiveMinimum: 0}
+      early_subwindow_fraction: &fraction_pair
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0, maximum: 1}
+        description: "slope sub-window as fractions of T_MAX: [0.6, 0.8] gives [30, 40] ms at 50 ms"
+      late_subwindow_fraction: *fraction_pair
+      free_fall_tolerance_m: {type: number, exclusiveMinimum: 0, description: kinematic contact = first row departing from free fall by more than this}
+  models:
+    type: object
+    additionalProperties: false
+    required: [test_fraction, split_seed, cv_folds, random_state, ridge_alpha, random_forest, subsets]
+    properties:
+      test_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      split_seed: {type: integer, minimum: 0}
+      cv_folds: {type: integer, minimum: 2}
+      random_state: {type: integer, minimum: 0}
+      n_jobs: {type: integer, minimum: 1, default: 2}
+      ridge_alpha:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+      random_forest:
+        type: object
+        additionalProperties: false
+        required: [n_estimators, max_depth, min_samples_leaf]
+        properties:
+          n_estimators: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+          max_depth: {type: array, minItems: 1, items: {type: [integer, "null"], minimum: 1}}
+          min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      subsets:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: array
+          minItems: 1
+          items: {enum: [y_m, vy_m_s, vx_m_s, dx_m, ay_early_m_s2, ay_late_m_s2]}
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dpi: {type: integer, minimum: 50, maximum: 600, default: 150}
+      schematic_density: {type: [string, number], default: max, description: "density of the drop drawn in the schematic: 'max' or a value in kg/m^3"}
