@@ -2,12 +2,16 @@
 # DEM campaign (LIGGGHTS) -> trajectories -> features -> Ridge / Random Forest -> figures -> report.
 # Thin on purpose: the rules live in workflow/rules/, the logic in workflow/penetration/.
 
+import os
+
 from snakemake.utils import min_version
 
 min_version("9.0")
 
 
-configfile: "config.yaml"
+# The default config sits beside this file, so `--directory` runs elsewhere still find it; a
+# --configfile given on the command line is merged on top of it.
+configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
 include: "workflow/rules/common.smk"

@@ -7,6 +7,7 @@ or killed run leaves nothing that looks complete.
 """
 from __future__ import annotations
 
+import logging
 import math
 import os
 import shutil
@@ -21,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from . import dumps
-from .config import step_counts
+from .steps import step_counts
 from .runtime import atomic_path, write_json
 
 DECKS_DIR = Path(__file__).resolve().parents[2] / "decks"
@@ -101,6 +102,34 @@ class RunResult:
     wall_time_s: float
 
 
+_PROGRESS_MARKERS = ("SETTLE_CHECK", "SETTLE_STAGE", "DROP_BLOCK", "DROP_STOP")
+
+
+def _wait_reporting_progress(process: subprocess.Popen, log_path: Path, start: float,
+                             poll_s: float = 1.0) -> int:
+    """Wait for LIGGGHTS; echo each progress line of its log, with the wall time, to our logger."""
+    logger = logging.getLogger("penetration")
+    offset = 0
+    while True:
+        try:
+            returncode = process.wait(timeout=poll_s)
+        except subprocess.TimeoutExpired:
+            returncode = None
+        if log_path.exists():
+            with open(log_path, errors="replace") as stream:
+                stream.seek(offset)
+                chunk = stream.read()
+            # Only whole lines; a partial last line is read again next time.
+            complete = chunk[: chunk.rfind("\n") + 1]
+            offset += len(complete.encode())
+            for name, fields in dumps.markers(complete):
+                if name in _PROGRESS_MARKERS:
+                    text = " ".join(f"{k} {v}" if k != "value" else v for k, v in fields.items())
+                    logger.info("%s %s wall %.0f s", name, text, time.perf_counter() - start)
+        if returncode is not None:
+            return returncode
+
+
 def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path: Path,
              workdir: Path) -> RunResult:
     """Run one deck serially; raise LiggghtsError with LIGGGHTS's last ERROR line on failure.
@@ -120,7 +149,7 @@ def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path
         process = subprocess.Popen(stdbuf + args, cwd=workdir, stdout=screen, stderr=subprocess.STDOUT,
                                    start_new_session=True)
         try:
-            returncode = process.wait()
+            returncode = _wait_reporting_progress(process, log_path, start)
         except BaseException:
             # Snakemake stops a job with SIGTERM: take LIGGGHTS down with it.
             os.killpg(process.pid, signal.SIGKILL)
@@ -147,10 +176,11 @@ def _timestep_fractions(log_text: str) -> dict[str, float]:
     """Largest dt / Rayleigh time and dt / Hertz time that fix check/timestep/gran reported."""
     rayleigh, hertz = 0.0, 0.0
     for table in dumps.thermo_tables(log_text):
-        cols = [c for c in table.columns if c.startswith("dtcheck")]
-        if len(cols) >= 2:
-            rayleigh = max(rayleigh, float(table.iloc[:, list(table.columns).index(cols[0])].max()))
-            hertz = max(hertz, float(table.iloc[:, list(table.columns).index(cols[0]) + 1].max()))
+        # thermo prints f_dtcheck[1] and f_dtcheck[2] as two columns both headed "dtcheck[".
+        first = next((i for i, c in enumerate(table.columns) if c.startswith("dtcheck")), None)
+        if first is not None and first + 1 < table.shape[1]:
+            rayleigh = max(rayleigh, float(table.iloc[:, first].max()))
+            hertz = max(hertz, float(table.iloc[:, first + 1].max()))
     return {"timestep_rayleigh_fraction_max": rayleigh, "timestep_hertz_fraction_max": hertz}
 
 
@@ -216,7 +246,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
         inserted = int(_marker(result.log_text, "SETTLE_INSERTED", log_path)["atoms"])
         if inserted != bed["grain_count"]:
             raise LiggghtsError(f"only {inserted} of {bed['grain_count']} grains fit in the insertion region")
-        paper_stage = _marker(result.log_text, "SETTLE_STAGE", log_path)
+        _marker(result.log_text, "SETTLE_STAGE", log_path)
         stages = [f for m, f in dumps.markers(result.log_text) if m == "SETTLE_STAGE"]
         done = _marker(result.log_text, "SETTLE_DONE", log_path)
         (_, frame), = dumps.read_dump_frames(tmp / "grains.dump")
@@ -238,7 +268,6 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "timestep_s": config["simulation"]["timestep_s"],
             "size_class_radii_m": [float(r) for r in size_class_radii(bed)],
         }
-        del paper_stage
         with atomic_path(grains_out) as out:
             grains[["id", "x_m", "y_m", "radius_m"]].to_csv(out, index=False, float_format="%.9g")
         with atomic_path(restart_out) as out:
@@ -290,6 +319,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
         tmp = Path(tmp).resolve()
         variables = common_variables(config) | {
             "restart_file": Path(restart).resolve(),
+            "y_sup": repr(bed_meta["y_sup_m"]),
             "intruder_x0": repr(x0),
             "intruder_y0": repr(y0),
             "intruder_diameter": repr(2 * radius),

@@ -7,6 +7,7 @@ with a fixed gzip timestamp so that identical trajectories give identical bytes.
 """
 from __future__ import annotations
 
+import gzip
 import math
 from pathlib import Path
 
@@ -74,9 +75,10 @@ def read_raw(path: str | Path, output_interval_s: float) -> pd.DataFrame:
 
 def write(table: pd.DataFrame, path: str | Path) -> None:
     """Store a trajectory as gzip CSV, losslessly (17 significant digits) and byte-reproducibly."""
+    text = table[COLUMNS].to_csv(index=False, float_format="%.17g")
     with atomic_path(path) as tmp:
-        table[COLUMNS].to_csv(tmp, index=False, float_format="%.17g",
-                              compression={"method": "gzip", "mtime": 0})
+        # gzip.compress stores neither a file name nor a time stamp in the header.
+        tmp.write_bytes(gzip.compress(text.encode(), mtime=0))
 
 
 def read(path: str | Path) -> pd.DataFrame:

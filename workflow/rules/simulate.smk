@@ -20,7 +20,7 @@ rule settle_bed:
     input:
         deck=DECKS / "in.settle",
         common=DECKS / "common.in",
-        code=package_files("liggghts", "dumps", "config", "runtime"),
+        code=package_files("liggghts", "dumps", "steps", "runtime"),
     output:
         restart=f"{RESULTS}/bed/bed.restart",
         grains=f"{RESULTS}/bed/grains.csv",
@@ -46,7 +46,7 @@ rule drop:
         meta=rules.settle_bed.output.meta,
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
-        code=package_files("liggghts", "dumps", "config", "runtime", "campaign"),
+        code=package_files("liggghts", "dumps", "steps", "runtime", "campaign"),
     output:
         trajectory=f"{RESULTS}/drops/rho_{{density_key}}/trajectory.txt",
         blocks=f"{RESULTS}/drops/rho_{{density_key}}/blocks.txt",

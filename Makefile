@@ -1,0 +1,66 @@
+# Entry points of the workflow. `make help` lists them; each prints what it does.
+SHELL := /bin/bash
+VENV ?= .venv
+PYTHON := $(VENV)/bin/python
+SNAKEMAKE := $(VENV)/bin/snakemake
+JOBS ?= 2
+CONFIG ?= config.yaml
+REDUCED := config/reduced.yaml
+APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra \
+                poppler-utils coreutils
+SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
+
+.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph clean-reduced
+
+all: setup ## Full campaign on config.yaml (settle, 100 drops, models, figures, report), two jobs
+	@echo ">> full campaign on $(CONFIG) with $(JOBS) jobs"
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS)
+
+help: ## This list
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
+
+setup: apt venv ## Install Debian packages (LIGGGHTS, TeX) and the pinned Python environment in .venv
+	@echo ">> set-up complete"
+
+apt:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo ">> apt-get install $$missing"; \
+	  apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing; \
+	else echo ">> Debian packages present"; fi
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt requirements.lock
+	@echo ">> Python environment in $(VENV)"
+	test -x $(PYTHON) || python3 -m venv $(VENV)
+	$(PYTHON) -m pip install -q --upgrade pip
+	$(PYTHON) -m pip install -q -r requirements.txt -c requirements.lock
+	touch $@
+
+demo: setup ## Whole chain on the reduced bed (600 grains, 8 drops): a few minutes
+	@echo ">> reduced-bed demo into results/reduced"
+	$(SNAKEMAKE) --configfile $(REDUCED) -j $(JOBS) $(SNAKEMAKE_FLAGS)
+	@echo ">> report: results/reduced/report/report.pdf"
+
+report: setup ## Build the report PDF from cached artifacts (runs only what is missing)
+	@echo ">> report from $(CONFIG)"
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS) report
+	@$(PYTHON) -c "import yaml; print('>> report:', yaml.safe_load(open('$(CONFIG)')).get('results_dir', 'results') + '/report/report.pdf')"
+
+test: setup ## Unit tests, dry-run test and the end-to-end reduced-bed test with the real LIGGGHTS
+	@echo ">> pytest"
+	$(PYTHON) -m pytest -v -rs
+
+unit: ## Unit tests only (no LIGGGHTS runs)
+	$(PYTHON) -m pytest -q -m "not e2e"
+
+dryrun: ## List the jobs the full campaign would run, without running them
+	@echo ">> dry run on $(CONFIG)"
+	$(SNAKEMAKE) --configfile $(CONFIG) -n --quiet rules
+
+lint: ## snakemake --lint
+	$(SNAKEMAKE) --lint
+
+rulegraph: ## Regenerate the rule-graph image for the README (needs graphviz)
+	$(SNAKEMAKE) --configfile $(CONFIG) --rulegraph | dot -Tpng -o report/rulegraph.png

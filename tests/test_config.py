@@ -1,0 +1,88 @@
+"""Configuration: the default and reduced configs load; each bad value is refused with its key."""
+import copy
+
+import pytest
+import yaml
+
+from penetration import campaign
+from penetration.config import ConfigError, load_config, step_counts, validate
+
+with open("config.yaml") as stream:
+    DEFAULT = yaml.safe_load(stream)
+
+
+def with_value(path, value):
+    config = copy.deepcopy(DEFAULT)
+    *parents, leaf = path.split(".")
+    node = config
+    for key in parents:
+        node = node[key]
+    if value is DELETE:
+        del node[leaf]
+    else:
+        node[leaf] = value
+    return config
+
+
+DELETE = object()
+
+
+def test_default_and_reduced_configs_are_valid():
+    config = load_config("config.yaml")
+    assert config["campaign"]["size"] == 100
+    assert step_counts(config)["block_steps"] == 50000  # the paper's blocks of 50 000 steps
+    assert step_counts(config)["output_steps"] == 500   # a row every 500 steps
+    assert load_config("config/reduced.yaml")["bed"]["grain_count"] < 1000
+
+
+@pytest.mark.parametrize("path, value, key", [
+    ("campaign.density_min_kg_m3", -5.0, "campaign.density_min_kg_m3"),
+    ("campaign.density_max_kg_m3", 0, "campaign.density_max_kg_m3"),
+    ("campaign.density_min_kg_m3", "ten", "campaign.density_min_kg_m3"),
+    ("campaign.density_min_kg_m3", 50.0, "campaign.density_min_kg_m3"),  # min > max
+    ("campaign.size", 0, "campaign.size"),
+    ("campaign.extra_densities_kg_m3", [12.0, -1.0], "campaign.extra_densities_kg_m3.1"),
+    ("features.windows_s", [0.0, 0.05], "features.windows_s.0"),
+    ("features.windows_s", [0.05, 4.0], "features.windows_s"),  # longer than 60 blocks of 50 ms
+    ("features.early_subwindow_fraction", [0.8, 0.6], "features.early_subwindow_fraction"),
+    ("features.late_subwindow_fraction", [0.8, 1.2], "features.late_subwindow_fraction.1"),
+    ("models.test_fraction", 1.0, "models.test_fraction"),
+    ("models.test_fraction", 0, "models.test_fraction"),
+    ("drop.block_time_s", 0.0500005, "drop.block_time_s"),  # not a whole number of steps
+    ("material.youngs_modulus_Pa", 5e9, "material.youngs_modulus_Pa"),
+    ("bed.seed", 17, "bed.seed"),
+    ("drop.placement", "above", "drop.placement"),
+    ("material.friction", DELETE, "material"),  # missing key
+    ("results_dir", "results; rm -rf /", "results_dir"),
+])
+def test_bad_values_are_refused_naming_the_key(path, value, key):
+    with pytest.raises(ConfigError) as error:
+        validate(with_value(path, value))
+    assert f"'{key}" in str(error.value)
+
+
+def test_misspelled_key_is_refused():
+    config = copy.deepcopy(DEFAULT)
+    config["drop"]["stop_sped_m_s"] = 0.01
+    with pytest.raises(ConfigError, match="stop_sped_m_s"):
+        validate(config)
+
+
+def test_defaults_are_filled():
+    config = copy.deepcopy(DEFAULT)
+    del config["figures"]
+    assert validate(config)["figures"]["dpi"] == 150
+
+
+def test_density_draw_is_seeded_uniform_and_keyed():
+    table = campaign.campaign_table(DEFAULT["campaign"])
+    again = campaign.campaign_table(DEFAULT["campaign"])
+    assert table.equals(again) and len(table) == 100
+    assert table.density_kg_m3.between(10, 45).all()
+    assert all(campaign.density_key(rho) == key for rho, key in zip(table.density_kg_m3, table.density_key))
+
+
+@pytest.mark.parametrize("key", ["27.1", "27.125;ls", "-3.000", "1e2.000", "27,125"])
+def test_density_keys_must_be_plain_numbers(key):
+    with pytest.raises(ValueError, match="not a plain number"):
+        campaign.parse_density_key(key)

@@ -1,0 +1,156 @@
+"""The workflow as a user runs it: dry run of the full campaign, real reduced-bed run with LIGGGHTS.
+
+The reduced-bed run is the end-to-end test: settle, 8 drops, dataset, models, figures, report,
+in a temporary folder, with Debian's liggghts binary.
+"""
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from penetration import liggghts, trajectory
+from penetration.config import load_config
+
+REPO = Path(__file__).resolve().parents[1]
+REDUCED = REPO / "config" / "reduced.yaml"
+
+
+def snakemake(workdir, *args, configfile=REDUCED, check=True):
+    command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
+               "--directory", str(workdir), "--configfile", str(configfile), *args]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-5000:]}")
+    return result
+
+
+def planned_jobs(output: str) -> dict[str, int]:
+    """Rule -> job count from the 'Job stats' table of a dry run."""
+    counts = {}
+    lines = output.splitlines()
+    try:
+        start = next(i for i, line in enumerate(lines) if line.startswith("Job stats"))
+    except StopIteration:
+        return counts
+    for line in lines[start + 3:]:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        if parts[0] != "total":
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def test_dry_run_of_the_full_campaign_plans_one_settle_and_100_drops(tmp_path):
+    result = snakemake(tmp_path, "-n", configfile=REPO / "config.yaml")
+    jobs = planned_jobs(result.stdout + result.stderr)
+    assert jobs["settle_bed"] == 1
+    assert jobs["drop"] == 100
+    assert jobs["parse_trajectory"] == 100
+    assert jobs["build_dataset"] == 1
+    windows = len(set(load_config(REPO / "config.yaml")["features"]["windows_s"]))
+    assert jobs["fit_models"] == windows
+    assert jobs["report"] == 1
+
+
+def test_a_bad_config_fails_before_any_job(tmp_path):
+    config = yaml.safe_load(REDUCED.read_text())
+    config["campaign"]["density_min_kg_m3"] = 60.0
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(config))
+    result = snakemake(tmp_path / "work", "-n", configfile=bad, check=False)
+    assert result.returncode != 0
+    assert "campaign.density_min_kg_m3" in result.stdout + result.stderr
+    assert not (tmp_path / "work" / "results").exists()
+
+
+@pytest.fixture(scope="module")
+def reduced_run(tmp_path_factory):
+    if shutil.which("liggghts") is None:
+        pytest.fail("liggghts is not installed: run `make setup`")
+    workdir = tmp_path_factory.mktemp("reduced")
+    snakemake(workdir, "-j2")
+    return workdir, load_config(REDUCED)
+
+
+def results(workdir, config):
+    return workdir / config["results_dir"]
+
+
+@pytest.mark.e2e
+def test_reduced_run_produces_every_artifact(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    drops = pd.read_csv(out / "dataset" / "drops.csv", dtype={"density_key": str})
+    assert len(drops) == config["campaign"]["size"]
+    assert drops["penetration_depth_m"].notna().all()
+    metrics = json.loads((out / "models" / "window_050ms" / "metrics.json").read_text())
+    assert set(metrics["models"]) == {"ridge", "random_forest"}
+    assert (out / "report" / "report.pdf").stat().st_size > 10_000
+    for png in (out / "figures").glob("*.png"):
+        assert png.stat().st_size > 5_000, png
+
+
+@pytest.mark.e2e
+def test_trajectories_are_complete_and_free_fall_is_exact_before_contact(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    g = config["simulation"]["gravity_m_s2"]
+    drops = pd.read_csv(out / "dataset" / "drops.csv", dtype={"density_key": str})
+    for row in drops.itertuples():
+        traj = trajectory.read(out / "trajectories" / f"rho_{row.density_key}.csv.gz")
+        stop = json.loads((out / "drops" / f"rho_{row.density_key}" / "stop.json").read_text())
+        np.testing.assert_allclose(np.diff(traj.time_s), config["simulation"]["output_interval_s"], rtol=1e-9)
+        assert traj.time_s.iloc[-1] == pytest.approx(stop["physical_time_s"], rel=1e-9)
+        before = traj.time_s < row.contact_time_geometric_s - 1e-3
+        free_fall = stop["intruder_y0_m"] - 0.5 * g * traj.time_s[before] ** 2
+        np.testing.assert_allclose(traj.y_m[before], free_fall, atol=1e-6, rtol=0)
+        radius = config["drop"]["intruder_radius_m"]
+        assert stop["intruder_mass_kg"] == pytest.approx(row.density_kg_m3 * 4 / 3 * math.pi * radius**3, rel=1e-12)
+        mass_line = re.search(r"^DROP_INTRUDER count 1 mass (\S+)$",
+                              (out / "logs" / "drops" / f"rho_{row.density_key}.log").read_text(), re.M)
+        assert float(mass_line.group(1)) == pytest.approx(stop["intruder_mass_kg"], rel=1e-12)
+    # The geometric contact time and the first departure from free fall agree to a few rows.
+    lag = drops["contact_time_kinematic_s"] - drops["contact_time_geometric_s"]
+    assert lag.between(0, 2e-3).all(), lag
+
+
+@pytest.mark.e2e
+def test_second_invocation_has_nothing_to_do(reduced_run):
+    workdir, _ = reduced_run
+    result = snakemake(workdir, "-n")
+    assert planned_jobs(result.stdout + result.stderr) == {}, result.stdout[-2000:]
+
+
+@pytest.mark.e2e
+def test_a_figure_parameter_reruns_only_figures_and_report(reduced_run, tmp_path):
+    workdir, _ = reduced_run
+    config = yaml.safe_load(REDUCED.read_text())
+    config["figures"]["dpi"] = config["figures"].get("dpi", 150) + 1
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
+    assert jobs, "a changed figure parameter must rerun the figures"
+    assert all(rule.startswith("fig") or rule in {"report", "tex_inputs", "all"} for rule in jobs), jobs
+
+
+@pytest.mark.e2e
+def test_a_serial_rerun_of_a_drop_is_bit_identical(reduced_run, tmp_path):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    key = pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key.iloc[0]
+    names = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
+             "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
+    outputs = {k: tmp_path / n for k, n in names.items()}
+    liggghts.drop(config, float(key), out / "bed" / "bed.restart", out / "bed" / "grains.csv",
+                  json.loads((out / "bed" / "bed.json").read_text()), outputs, tmp_path / "drop.log")
+    for name in ("trajectory.txt", "blocks.txt", "snapshot_final.csv"):
+        assert (tmp_path / name).read_bytes() == (out / "drops" / f"rho_{key}" / name).read_bytes(), name
