@@ -7,6 +7,8 @@ or killed run leaves nothing that looks complete.
 """
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import math
 import os
@@ -102,6 +104,30 @@ class RunResult:
     wall_time_s: float
 
 
+class Interrupted(BaseException):
+    """SIGTERM received while LIGGGHTS runs."""
+
+
+@contextlib.contextmanager
+def _terminate_raises():
+    """Turn SIGTERM into an exception, so that the cleanup in run_deck runs."""
+    def handler(signum, frame):
+        raise Interrupted(f"signal {signum}")
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _die_with_parent() -> None:
+    """In the child: ask Linux to SIGKILL LIGGGHTS if this runner dies, even by SIGKILL."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 _PROGRESS_MARKERS = ("SETTLE_CHECK", "SETTLE_STAGE", "DROP_BLOCK", "DROP_STOP")
 
 
@@ -145,13 +171,13 @@ def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path
     start = time.perf_counter()
     # stdbuf keeps the error text when LIGGGHTS aborts through MPI with stdout on a file.
     stdbuf = ["stdbuf", "-o0", "-e0"] if shutil.which("stdbuf") else []
-    with open(screen_path, "w") as screen:
+    with open(screen_path, "w") as screen, _terminate_raises():
         process = subprocess.Popen(stdbuf + args, cwd=workdir, stdout=screen, stderr=subprocess.STDOUT,
-                                   start_new_session=True)
+                                   start_new_session=True, preexec_fn=_die_with_parent)
         try:
             returncode = _wait_reporting_progress(process, log_path, start)
         except BaseException:
-            # Snakemake stops a job with SIGTERM: take LIGGGHTS down with it.
+            # Interrupted (Snakemake stops a job with SIGTERM): take LIGGGHTS down with us.
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
             raise

@@ -1,0 +1,40 @@
+"""`make status` on a results folder with finished, running, failed and missing drops."""
+import json
+import os
+import time
+
+from penetration import status
+from penetration.campaign import campaign_table
+from penetration.config import load_config
+
+
+def test_counts_done_running_failed_and_todo(tmp_path):
+    config = load_config("config/reduced.yaml", {"results_dir": str(tmp_path / "results")})
+    keys = list(campaign_table(config["campaign"])["density_key"])
+    results = tmp_path / "results"
+    (results / "bed").mkdir(parents=True)
+    (results / "bed" / "bed.json").write_text("{}")
+    logs = results / "logs" / "drops"
+    logs.mkdir(parents=True)
+    for key, reason, wall in ((keys[0], "slowed", 100.0), (keys[1], "capped", 300.0), (keys[2], "slowed", 200.0)):
+        folder = results / "drops" / f"rho_{key}"
+        folder.mkdir(parents=True)
+        (folder / "stop.json").write_text(json.dumps({"stop_reason": reason, "wall_time_s": wall}))
+    (logs / f"rho_{keys[3]}.log").write_text("LIGGGHTS ...")  # running: fresh log
+    (logs / f"rho_{keys[4]}.log").write_text("LIGGGHTS ...")
+    (logs / f"rho_{keys[4]}.runner.log").write_text("2026-01-01 00:00:00 ERROR failed\n")
+    stale = logs / f"rho_{keys[5]}.log"  # killed: log silent for an hour, no stop record
+    stale.write_text("LIGGGHTS ...")
+    old = time.time() - 3600
+    os.utime(stale, (old, old))
+
+    found = status.collect(config)
+    assert found.settle == "done"
+    assert found.done == keys[:3] and found.capped == [keys[1]]
+    assert found.running == [keys[3]]
+    assert sorted(found.failed) == sorted([keys[4], keys[5]])
+    assert found.todo == keys[6:]
+    assert found.eta_s(jobs=2) == (len(keys[6:]) + 2 + 0.5) * 200.0 / 2
+    assert found.stages["dataset"] == "missing"
+    text = status.render(found, jobs=2)
+    assert f"3 done, 1 running, 2 failed, {len(keys) - 6} to do (of {len(keys)}); 1 capped" in text
