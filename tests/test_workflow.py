@@ -9,6 +9,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -154,3 +155,76 @@ def test_a_serial_rerun_of_a_drop_is_bit_identical(reduced_run, tmp_path):
                   json.loads((out / "bed" / "bed.json").read_text()), outputs, tmp_path / "drop.log")
     for name in ("trajectory.txt", "blocks.txt", "snapshot_final.csv"):
         assert (tmp_path / name).read_bytes() == (out / "drops" / f"rho_{key}" / name).read_bytes(), name
+
+
+@pytest.mark.e2e
+def test_a_model_grid_change_reruns_models_not_drops(reduced_run, tmp_path):
+    workdir, _ = reduced_run
+    config = yaml.safe_load(REDUCED.read_text())
+    config["models"]["ridge_alpha"] = config["models"]["ridge_alpha"] + [1000.0]
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
+    assert jobs.get("fit_models", 0) >= 1
+    assert not {"settle_bed", "drop", "parse_trajectory", "build_dataset"} & set(jobs), jobs
+
+
+@pytest.mark.e2e
+def test_a_material_change_reruns_the_settle_and_every_drop(reduced_run, tmp_path):
+    workdir, config = reduced_run
+    changed_config = yaml.safe_load(REDUCED.read_text())
+    changed_config["material"]["friction"] = 0.31
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(changed_config))
+    jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
+    assert jobs["settle_bed"] == 1 and jobs["drop"] == config["campaign"]["size"]
+
+
+@pytest.mark.e2e
+@pytest.mark.parametrize("target", ["rho_27.1", "rho_27.125;touch_pwned", "rho_1e2.000", "rho_-3.000"])
+def test_a_density_target_that_is_not_a_plain_number_is_refused(reduced_run, target):
+    workdir, config = reduced_run
+    result = snakemake(workdir, "-n", f"{config['results_dir']}/drops/{target}/stop.json", check=False)
+    assert result.returncode != 0
+    assert "MissingRuleException" in result.stdout + result.stderr or "No rule to produce" in result.stdout + result.stderr
+
+
+@pytest.mark.e2e
+def test_a_failing_liggghts_run_reports_its_error_and_leaves_nothing(reduced_run, tmp_path):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    outputs = {k: tmp_path / "drop" / n for k, n in {"trajectory": "trajectory.txt", "blocks": "blocks.txt",
+               "snapshot_mid": "s50.csv", "snapshot_final": "sf.csv", "stop": "stop.json"}.items()}
+    meta = json.loads((out / "bed" / "bed.json").read_text())
+    with pytest.raises(liggghts.LiggghtsError, match=r"ERROR.*(restart|open)"):
+        liggghts.drop(config, 20.0, tmp_path / "missing.restart", out / "bed" / "grains.csv", meta, outputs,
+                      tmp_path / "drop.log")
+    assert not any((tmp_path / "drop").iterdir())
+
+
+@pytest.mark.e2e
+def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    keys = list(pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key)
+    victim = keys[-1]
+    before = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in keys if k != victim}
+    target = f"{config['results_dir']}/drops/rho_{victim}/stop.json"
+    command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory",
+               str(workdir), "--configfile", str(REDUCED), "-j1", "--forcerun", "drop", target]
+    job = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = out / "logs" / "drops" / f"rho_{victim}.log"
+    deadline = time.time() + 120
+    while time.time() < deadline and "DROP_INTRUDER count" not in (log.read_text() if log.exists() else ""):
+        time.sleep(0.5)
+    killed = subprocess.run(["pkill", "-KILL", "-f", f"liggghts -in .*rho_{victim}.log"]).returncode
+    job.wait(timeout=120)
+    assert killed == 0, "no LIGGGHTS process found to kill"
+    assert job.returncode != 0
+    assert not (out / "drops" / f"rho_{victim}" / "stop.json").exists()
+    assert not list((out / "drops" / f"rho_{victim}").glob(".drop-*")), "temporary folder left behind"
+    jobs = planned_jobs(snakemake(workdir, "-n").stdout)
+    assert jobs["drop"] == 1 and "settle_bed" not in jobs
+    snakemake(workdir, "-j2")  # restores the run for the other tests
+    after = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in before}
+    assert after == before, "finished drops were touched"

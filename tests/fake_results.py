@@ -1,0 +1,396 @@
+"""A realistic fake results tree, for developing and testing the figures and report stage.
+
+It writes every artifact the figures and the report read (see the file list in `make_fake_results`)
+with plausible physics, without LIGGGHTS:
+- bed: a jittered triangular packing of polydisperse grains, surface y_sup = max(y + r);
+- drop: the intruder starts 1 mm (config drop.gap_m) above the surface, falls freely until a
+  contact time near 26 ms (the first grain it meets sits below the highest grain top), then is
+  decelerated as a damped oscillator whose equilibrium depth grows with rho, with a step near
+  rho = 36 kg/m^3 (the paper's second group of deep drops) and a random late perturbation
+  (the chaotic sensitivity of real beds), so the label spans ~10-55 mm and is not a perfect
+  function of the early window;
+- models: real Ridge / Random Forest fits (fixed hyperparameters, small forests for speed) on the
+  fake features, so predictions, metrics, importances, subsets and the window sweep agree.
+
+Run as a script to write a tree for looking at the figures:
+    .venv/bin/python tests/fake_results.py /tmp/fake_results [n_drops]
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+GRAVITY_M_S2 = 9.81
+FEATURE_COLUMNS = ["y_m", "vy_m_s", "vx_m_s", "dx_m", "ay_early_m_s2", "ay_late_m_s2"]
+REPO = Path(__file__).resolve().parent.parent
+
+
+def load_config(path: str | Path = REPO / "config.yaml") -> dict:
+    with open(path) as stream:
+        config = yaml.safe_load(stream)
+    config["results_dir"] = None
+    return config
+
+
+# ----------------------------------------------------------------------------------------- bed
+
+def fake_bed(config: dict, rng: np.random.Generator) -> pd.DataFrame:
+    """Jittered triangular packing filling the box width, grain_count polydisperse grains."""
+    bed = config["bed"]
+    box_x, count = bed["box_x_m"], bed["grain_count"]
+    d_mean, spread = bed["grain_diameter_mean_m"], bed["grain_diameter_relative_spread"]
+    classes = np.linspace(1 - spread, 1 + spread, bed["size_classes"]) * d_mean / 2
+    radius = rng.choice(classes, size=count)
+    pitch = 1.04 * d_mean
+    per_row = int(box_x / pitch)
+    row_height = pitch * math.sqrt(3) / 2
+    index = np.arange(count)
+    row, column = index // per_row, index % per_row
+    x = (column + 0.5 + 0.5 * (row % 2)) * pitch * (box_x / (pitch * (per_row + 0.5)))
+    y = d_mean / 2 + row * row_height
+    x = x + rng.normal(0, 0.06 * d_mean, count)
+    y = y + rng.normal(0, 0.06 * d_mean, count)
+    x = np.clip(x, radius, box_x - radius)
+    return pd.DataFrame({"id": index + 1, "x_m": x, "y_m": y, "radius_m": radius})
+
+
+def push_out_of_intruder(grains: pd.DataFrame, x_m: float, y_m: float, radius_m: float
+                         ) -> pd.DataFrame:
+    """Grains overlapping the intruder moved radially onto its rim (a crude crater)."""
+    moved = grains.copy()
+    dx, dy = moved["x_m"] - x_m, moved["y_m"] - y_m
+    distance = np.hypot(dx, dy)
+    reach = radius_m + moved["radius_m"]
+    inside = distance < reach
+    scale = reach[inside] / np.maximum(distance[inside], 1e-9)
+    moved.loc[inside, "x_m"] = x_m + dx[inside] * scale
+    moved.loc[inside, "y_m"] = y_m + dy[inside] * scale
+    return moved
+
+
+# ---------------------------------------------------------------------------------- trajectory
+
+def equilibrium_depth_m(rho: np.ndarray, radius_m: float) -> np.ndarray:
+    """Depth below the contact point at which the fake bed would hold the intruder."""
+    scale = radius_m / 0.01
+    smooth = 0.0185 + 0.00072 * (rho - 10.0)
+    step = 0.012 / (1.0 + np.exp(-(rho - 36.0) / 1.2))
+    return scale * (smooth + step)
+
+
+def fake_trajectory(rho: float, x0_m: float, y0_m: float, t_contact_s: float, radius_m: float,
+                    block_time_s: float, output_interval_s: float, stop_speed_m_s: float,
+                    max_blocks: int, creep: bool, rng: np.random.Generator
+                    ) -> tuple[pd.DataFrame, dict]:
+    """Free fall, then a damped oscillator; runs in blocks until the block-mean speed is low."""
+    s_eq = float(equilibrium_depth_m(np.array([rho]), radius_m)[0])
+    omega = math.sqrt(GRAVITY_M_S2 / s_eq)
+    zeta = 0.85
+    omega_d = omega * math.sqrt(1 - zeta**2)
+    v_contact = GRAVITY_M_S2 * t_contact_s
+    amp_a = -s_eq
+    amp_b = (v_contact + zeta * omega * amp_a) / omega_d
+    late_shift_m = rng.normal(0.0, 0.0022) * (radius_m / 0.01)
+    # The bed under the intruder is not symmetric: every drop drifts to the left, heavier ones
+    # more (the paper's negative r of dx and vx with the label), with a long-tailed spread.
+    lateral_accel = -(0.05 + 0.012 * (rho - 10.0)) * rng.lognormal(0.0, 0.5)
+
+    rows_per_block = int(round(block_time_s / output_interval_s))
+    blocks = 0
+    while True:
+        blocks += 1
+        n_rows = blocks * rows_per_block + 1
+        t = np.arange(n_rows) * output_interval_s
+        tau = np.clip(t - t_contact_s, 0.0, None)
+        decay = np.exp(-zeta * omega * tau)
+        u = decay * (amp_a * np.cos(omega_d * tau) + amp_b * np.sin(omega_d * tau))
+        du = decay * ((-zeta * omega * amp_a + omega_d * amp_b) * np.cos(omega_d * tau)
+                      + (-zeta * omega * amp_b - omega_d * amp_a) * np.sin(omega_d * tau))
+        depth = s_eq + u
+        # Late random shift, switched on smoothly after ~60 ms (invisible in the early window).
+        ramp_arg = np.clip((t - 0.06) / 0.12, 0.0, 1.0)
+        ramp = ramp_arg**2 * (3 - 2 * ramp_arg)
+        d_ramp = np.gradient(ramp, t)
+        depth = depth + late_shift_m * ramp
+        ddepth = du + late_shift_m * d_ramp
+        if creep:
+            depth = depth + 0.015 * np.clip(t - 0.1, 0, None)
+            ddepth = ddepth + 0.015 * (t > 0.1)
+        free = t < t_contact_s
+        y = np.where(free, y0_m - 0.5 * GRAVITY_M_S2 * t**2,
+                     y0_m - 0.5 * GRAVITY_M_S2 * t_contact_s**2 - depth)
+        vy = np.where(free, -GRAVITY_M_S2 * t, -ddepth)
+        vx = lateral_accel * tau * np.exp(-tau / 0.04)
+        x = x0_m + lateral_accel * (0.04**2) * (1 - np.exp(-tau / 0.04) * (1 + tau / 0.04))
+        omega_z = -vx / radius_m * 0.4
+        speed = np.hypot(vx, vy)
+        block_mean = float(speed[-rows_per_block:].mean())
+        if block_mean < stop_speed_m_s or blocks >= max_blocks:
+            break
+    stop_reason = "slowed" if block_mean < stop_speed_m_s else "capped"
+    trajectory = pd.DataFrame({
+        "step": np.rint(t / 1e-6).astype(np.int64), "time_s": t, "x_m": x, "y_m": y,
+        "vx_m_s": vx, "vy_m_s": vy, "omega_rad_s": omega_z})
+    stop = {"blocks_run": blocks, "stop_reason": stop_reason,
+            "last_block_mean_speed_m_s": block_mean}
+    return trajectory, stop
+
+
+def window_features(trajectory: pd.DataFrame, window_s: float, early: tuple, late: tuple) -> dict:
+    t = trajectory["time_s"].to_numpy()
+
+    def at(column):
+        return float(np.interp(window_s, t, trajectory[column].to_numpy()))
+
+    def slope(f0, f1):
+        inside = (t >= f0 * window_s - 1e-9) & (t <= f1 * window_s + 1e-9)
+        return float(np.polyfit(t[inside], trajectory["vy_m_s"].to_numpy()[inside], 1)[0])
+
+    return {"y_m": at("y_m"), "vy_m_s": at("vy_m_s"), "vx_m_s": at("vx_m_s"),
+            "dx_m": at("x_m") - float(trajectory["x_m"].iloc[0]),
+            "ay_early_m_s2": slope(*early), "ay_late_m_s2": slope(*late)}
+
+
+# -------------------------------------------------------------------------------------- models
+
+def fit_models(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, config: dict,
+               out_dir: Path, full: bool) -> list[dict]:
+    """Fixed-hyperparameter Ridge and RF on one window; writes the four model artifacts.
+
+    Subsets and permutation importances (slow) only when `full`; other windows get rows of the
+    main window's kinds with the same columns so every file exists.
+    """
+    from sklearn.ensemble import RandomForestRegressor
+    from sklearn.inspection import permutation_importance
+    from sklearn.linear_model import Ridge
+    from sklearn.metrics import mean_absolute_error, mean_squared_error, r2_score
+    from sklearn.model_selection import KFold, cross_val_score, train_test_split
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    mcfg = config["models"]
+    window = features[np.isclose(features["window_s"], window_s)]
+    table = drops[drops["included"]].merge(window, on=["drop_id", "density_key"])
+    train, test = train_test_split(table, test_size=mcfg["test_fraction"],
+                                   random_state=mcfg["split_seed"])
+    n_folds = min(mcfg["cv_folds"], len(train))
+    folds = KFold(n_folds, shuffle=True, random_state=mcfg["random_state"])
+    # A grid search would only slow the fake down: the paper's best values, with a small forest.
+    best = {"ridge": {"alpha": 0.01},
+            "random_forest": {"n_estimators": 300, "max_depth": 5, "min_samples_leaf": 2}}
+
+    def build(name):
+        if name == "ridge":
+            return make_pipeline(StandardScaler(), Ridge(alpha=best["ridge"]["alpha"]))
+        return make_pipeline(StandardScaler(), RandomForestRegressor(
+            n_estimators=15, max_depth=5, min_samples_leaf=2,
+            random_state=mcfg["random_state"], n_jobs=1))
+
+    def scores(model, columns):
+        x_train, y_train = train[columns], train["penetration_depth_m"]
+        x_test, y_test = test[columns], test["penetration_depth_m"]
+        cv = cross_val_score(model, x_train, y_train, cv=folds, scoring="r2")
+        model.fit(x_train, y_train)
+        pred_train, pred_test = model.predict(x_train), model.predict(x_test)
+        return {
+            "cv_r2_mean": float(np.mean(cv)), "cv_r2_std": float(np.std(cv)),
+            "train_r2": float(r2_score(y_train, pred_train)),
+            "test_r2": float(r2_score(y_test, pred_test)),
+            "test_mae_m": float(mean_absolute_error(y_test, pred_test)),
+            "test_rmse_m": float(math.sqrt(mean_squared_error(y_test, pred_test))),
+            "fraction_within_10pct": float(np.mean(np.abs(pred_test / y_test - 1) <= 0.10)),
+        }, pred_train, pred_test
+
+    metrics = {"window_s": window_s, "n_train": len(train), "n_test": len(test),
+               "features": FEATURE_COLUMNS, "models": {}}
+    prediction_rows, importance_rows, subset_rows, sweep_rows = [], [], [], []
+    for name in ("ridge", "random_forest"):
+        model = build(name)
+        result, pred_train, pred_test = scores(model, FEATURE_COLUMNS)
+        metrics["models"][name] = {"best_params": best[name], **result}
+        sweep_rows.append({"window_s": window_s, "model": name,
+                           **{k: result[k] for k in ("cv_r2_mean", "cv_r2_std", "test_r2",
+                                                    "test_mae_m", "test_rmse_m")}})
+        for split, part, pred in (("train", train, pred_train), ("test", test, pred_test)):
+            real = part["penetration_depth_m"].to_numpy()
+            prediction_rows.append(pd.DataFrame({
+                "drop_id": part["drop_id"].to_numpy(), "density_kg_m3": part["density_kg_m3"],
+                "split": split, "model": name, "real_m": real, "predicted_m": pred,
+                "normalised_residual": (pred - real) / real}))
+        estimator = model[-1]
+        if name == "ridge":
+            for feature, value in zip(FEATURE_COLUMNS, estimator.coef_):
+                importance_rows.append({"model": name, "feature": feature,
+                                        "kind": "coefficient", "value": value, "std": 0.0})
+        else:
+            for feature, value in zip(FEATURE_COLUMNS, estimator.feature_importances_):
+                importance_rows.append({"model": name, "feature": feature, "kind": "impurity",
+                                        "value": value, "std": 0.0})
+        if not full:
+            continue
+        perm = permutation_importance(model, test[FEATURE_COLUMNS], test["penetration_depth_m"],
+                                      n_repeats=3, random_state=0)
+        for feature, value, std in zip(FEATURE_COLUMNS, perm.importances_mean,
+                                       perm.importances_std):
+            importance_rows.append({"model": name, "feature": feature, "kind": "permutation",
+                                    "value": value, "std": std})
+        for subset, columns in mcfg["subsets"].items():
+            result, _, _ = scores(build(name), list(columns))
+            for mode in ("fixed_hyperparameters", "retuned"):
+                subset_rows.append({"subset": subset, "features": ",".join(columns),
+                                    "model": name, "mode": mode,
+                                    "cv_r2_mean": result["cv_r2_mean"],
+                                    "test_r2": result["test_r2"],
+                                    "test_mae_m": result["test_mae_m"],
+                                    "test_rmse_m": result["test_rmse_m"]})
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    pd.concat(prediction_rows).to_csv(out_dir / "predictions.csv", index=False)
+    pd.DataFrame(importance_rows).to_csv(out_dir / "importances.csv", index=False)
+    pd.DataFrame(subset_rows).to_csv(out_dir / "subsets.csv", index=False)
+    return sweep_rows
+
+
+# ---------------------------------------------------------------------------------------- tree
+
+def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int | None = None,
+                      seed: int = 7, capped_drop: bool = True,
+                      all_snapshots: bool = True,
+                      densities_kg_m3: list[float] | None = None) -> dict:
+    """Write a fake <results> tree under `root`; return {"config", "density_keys", "root"}.
+
+    Files: bed/bed.json, bed/grains.csv, campaign/densities.csv,
+    drops/rho_<key>/{snapshot_050ms.csv, snapshot_final.csv, stop.json},
+    trajectories/rho_<key>.csv.gz, dataset/{drops.csv, features.csv},
+    models/window_<ms>ms/{metrics.json, predictions.csv, importances.csv, subsets.csv},
+    models/sweep.csv.
+    densities_kg_m3 replaces the random draw (e.g. the campaign's own densities, so that a
+    Snakemake run over the fake tree finds the files its DENSITY_KEYS name).
+    all_snapshots=False writes the two bed snapshots only for the densest drop (the one the
+    schematic draws), which saves most of the writing time in tests.
+    """
+    root = Path(root)
+    config = load_config() if config is None else config
+    config = {**config, "results_dir": str(root)}
+    rng = np.random.default_rng(seed)
+    n_drops = config["campaign"]["size"] if n_drops is None else n_drops
+    radius = config["drop"]["intruder_radius_m"]
+    fcfg = config["features"]
+
+    grains = fake_bed(config, rng)
+    y_sup = float((grains["y_m"] + grains["radius_m"]).max())
+    box_x = config["bed"]["box_x_m"]
+    grain_area = float(np.sum(np.pi * grains["radius_m"] ** 2))
+    (root / "bed").mkdir(parents=True, exist_ok=True)
+    grains.to_csv(root / "bed" / "grains.csv", index=False)
+    bed_meta = {
+        "grain_count": len(grains), "y_sup_m": y_sup,
+        "packing_fraction": grain_area / (box_x * y_sup),
+        "kinetic_energy_J": 7.3e-12, "max_grain_speed_m_s": 4.1e-5, "steps": 352001,
+        "physical_time_s": 0.352, "wall_time_s": 118.4,
+        "liggghts_version": ("LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0, compiled 2022-01-26-19:42:32 by "
+                             "buildd, git commit unknown) [fake_results]"),
+        "box_x_m": box_x, "box_y_m": config["bed"]["box_y_m"],
+        "timestep_s": config["simulation"]["timestep_s"],
+    }
+    (root / "bed" / "bed.json").write_text(json.dumps(bed_meta, indent=2))
+
+    cfg_campaign = config["campaign"]
+    densities = rng.uniform(cfg_campaign["density_min_kg_m3"], cfg_campaign["density_max_kg_m3"],
+                            n_drops)
+    if densities_kg_m3 is not None:
+        densities = np.asarray(densities_kg_m3, dtype=float)
+        n_drops = len(densities)
+    keys = [f"{rho:.3f}" for rho in densities]
+    campaign = pd.DataFrame({"drop_id": np.arange(n_drops), "density_key": keys,
+                             "density_kg_m3": [float(k) for k in keys]})
+    (root / "campaign").mkdir(parents=True, exist_ok=True)
+    campaign.to_csv(root / "campaign" / "densities.csv", index=False)
+
+    densities_rounded = campaign["density_kg_m3"].tolist()
+    x0, y0 = box_x / 2, y_sup + radius + config["drop"]["gap_m"]
+    capped_id = int(np.argsort(densities)[n_drops // 2]) if capped_drop and n_drops > 4 else -1
+    drop_rows, feature_rows = [], []
+    (root / "trajectories").mkdir(parents=True, exist_ok=True)
+    for drop_id, key, rho in campaign.itertuples(index=False):
+        t_contact = float(rng.normal(0.02616, 0.0004))
+        trajectory, stop = fake_trajectory(
+            rho, x0, y0, t_contact, radius, config["drop"]["block_time_s"],
+            config["simulation"]["output_interval_s"], config["drop"]["stop_speed_m_s"],
+            config["drop"]["max_blocks"], drop_id == capped_id, rng)
+        trajectory.to_csv(root / "trajectories" / f"rho_{key}.csv.gz", index=False,
+                          float_format="%.9g")
+        drop_dir = root / "drops" / f"rho_{key}"
+        drop_dir.mkdir(parents=True, exist_ok=True)
+        mass = rho * 4.0 / 3.0 * math.pi * radius**3
+        wall = 35.0 * stop["blocks_run"] + rng.uniform(0, 5)
+        (drop_dir / "stop.json").write_text(json.dumps({
+            "density_kg_m3": rho, **stop, "intruder_mass_kg": mass, "intruder_radius_m": radius,
+            "intruder_x0_m": x0, "intruder_y0_m": y0, "wall_time_s": wall,
+            "physical_time_s": float(trajectory["time_s"].iloc[-1])}, indent=2))
+        snapshot_time = config["drop"]["snapshot_time_s"]
+        snapshots = (("snapshot_050ms.csv", snapshot_time),
+                     ("snapshot_final.csv", float(trajectory["time_s"].iloc[-1])))
+        if not all_snapshots and rho != max(densities_rounded):
+            snapshots = ()
+        for name, time in snapshots:
+            xi = float(np.interp(time, trajectory["time_s"], trajectory["x_m"]))
+            yi = float(np.interp(time, trajectory["time_s"], trajectory["y_m"]))
+            bed_now = push_out_of_intruder(grains, xi, yi, radius)
+            bed_now.insert(1, "type", 1)
+            intruder = pd.DataFrame({"id": [len(grains) + 1], "type": [2], "x_m": [xi],
+                                     "y_m": [yi], "radius_m": [radius]})
+            pd.concat([bed_now, intruder]).to_csv(drop_dir / name, index=False,
+                                                  float_format="%.9g")
+
+        lowest = int(trajectory["y_m"].idxmin())
+        free_fall = y0 - 0.5 * GRAVITY_M_S2 * trajectory["time_s"] ** 2
+        departed = np.abs(trajectory["y_m"] - free_fall) > fcfg["free_fall_tolerance_m"]
+        drop_rows.append({
+            "drop_id": drop_id, "density_key": key, "density_kg_m3": rho,
+            "penetration_depth_m": y_sup - float(trajectory["y_m"].iloc[lowest]),
+            "time_of_max_penetration_s": float(trajectory["time_s"].iloc[lowest]),
+            "stop_reason": stop["stop_reason"], "blocks_run": stop["blocks_run"],
+            "last_block_mean_speed_m_s": stop["last_block_mean_speed_m_s"],
+            "contact_time_geometric_s": t_contact - float(rng.uniform(0, 2e-4)),
+            "contact_time_kinematic_s": float(trajectory["time_s"][departed].iloc[0]),
+            "wall_time_s": wall,
+            "included": not (stop["stop_reason"] == "capped"
+                             and config["drop"].get("capped_drops", "exclude") == "exclude"),
+        })
+        for window_s in fcfg["windows_s"]:
+            feature_rows.append({"drop_id": drop_id, "density_key": key, "window_s": window_s,
+                                 **window_features(trajectory, window_s,
+                                                   fcfg["early_subwindow_fraction"],
+                                                   fcfg["late_subwindow_fraction"])})
+    drops = pd.DataFrame(drop_rows)
+    features = pd.DataFrame(feature_rows)
+    (root / "dataset").mkdir(parents=True, exist_ok=True)
+    drops.to_csv(root / "dataset" / "drops.csv", index=False)
+    features.to_csv(root / "dataset" / "features.csv", index=False)
+
+    sweep_rows = []
+    for window_s in fcfg["windows_s"]:
+        ms = int(round(window_s * 1000))
+        sweep_rows += fit_models(drops, features, window_s, config,
+                                 root / "models" / f"window_{ms:03d}ms",
+                                 full=math.isclose(window_s, fcfg["main_window_s"]))
+    pd.DataFrame(sweep_rows).to_csv(root / "models" / "sweep.csv", index=False)
+    return {"config": config, "density_keys": keys, "root": root}
+
+
+if __name__ == "__main__":
+    out = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/fake_results")
+    count = int(sys.argv[2]) if len(sys.argv) > 2 else None
+    made = make_fake_results(out, n_drops=count)
+    drops_table = pd.read_csv(out / "dataset" / "drops.csv")
+    print(drops_table[["density_kg_m3", "penetration_depth_m", "contact_time_geometric_s",
+                       "blocks_run", "stop_reason"]].describe())
+    print(json.dumps(json.loads((out / "models" / "window_050ms" / "metrics.json").read_text())
+                     ["models"], indent=1))

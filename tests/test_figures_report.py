@@ -1,0 +1,296 @@
+"""Figures and report stage on a fake results tree (tests/fake_results.py), without Snakemake.
+
+Every figure is drawn through penetration.plotting exactly as the scripts do, the TeX inputs
+through penetration.report; numbers.tex is checked against metrics.json, and, where latexmk
+exists, the PDF is built as the `report` rule builds it and read back with pdftotext.
+"""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import struct
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import fake_results
+from penetration import plotting, report
+
+REPO = Path(__file__).resolve().parent.parent
+REPORT_SOURCE = REPO / "report" / "report.tex"
+
+
+# ----------------------------------------------------------------------------------- fixtures
+
+def _draw_all_figures(root: Path, config: dict) -> dict[str, tuple[Path, Path]]:
+    """What the eight fig_*.py scripts do, with the paths the rules give them."""
+    fcfg = config["features"]
+    window = fcfg["main_window_s"]
+    quantities = plotting.feature_quantities(window, fcfg["early_subwindow_fraction"],
+                                             fcfg["late_subwindow_fraction"])
+    drops = plotting.read_drops(root / "dataset" / "drops.csv")
+    table = plotting.feature_table(drops, plotting.read_features(root / "dataset" / "features.csv",
+                                                                 window))
+    models = root / "models" / f"window_{round(window * 1000):03d}ms"
+    predictions = pd.read_csv(models / "predictions.csv")
+    metrics = json.loads((models / "metrics.json").read_text())
+    bed = json.loads((root / "bed" / "bed.json").read_text())
+    contact = plotting.mean_contact_time_s(drops)
+    key = plotting.pick_density_key(list(drops["density_key"]),
+                                    config["figures"]["schematic_density"])
+    drop_dir = root / "drops" / f"rho_{key}"
+    figures = {
+        "schematic": lambda: plotting.schematic_figure(
+            plotting.read_snapshot(drop_dir / "snapshot_050ms.csv"),
+            plotting.read_snapshot(drop_dir / "snapshot_final.csv"),
+            bed["y_sup_m"], bed["box_x_m"],
+            json.loads((drop_dir / "stop.json").read_text())["density_kg_m3"],
+            plotting.read_trajectory(root / "trajectories" / f"rho_{key}.csv.gz"),
+            config["drop"]["snapshot_time_s"]),
+        "correlation": lambda: plotting.correlation_figure(table, quantities),
+        "features_vs_penetration": lambda: plotting.features_vs_penetration_figure(table,
+                                                                                   quantities),
+        "predicted_vs_real": lambda: plotting.predicted_vs_real_figure(predictions, metrics),
+        "residuals": lambda: plotting.residuals_figure(predictions),
+        "distributions": lambda: plotting.distributions_figure(table, quantities),
+        "window_sweep": lambda: plotting.window_sweep_figure(
+            pd.read_csv(root / "models" / "sweep.csv"), contact, window),
+        "trajectories": lambda: plotting.trajectories_figure(
+            [plotting.DropTrajectory(row.density_kg_m3, row.included, plotting.read_trajectory(
+                root / "trajectories" / f"rho_{row.density_key}.csv.gz"))
+             for row in drops.itertuples()], bed["y_sup_m"], contact, window),
+    }
+    paths = {}
+    for name, draw in figures.items():
+        pdf, png = root / "figures" / f"{name}.pdf", root / "figures" / f"{name}.png"
+        plotting.save_figure(draw(), pdf, png, dpi=config["figures"]["dpi"])
+        paths[name] = (pdf, png)
+    return paths
+
+
+def _write_tex_inputs(root: Path, config: dict) -> dict[str, Path]:
+    window_ms = round(config["features"]["main_window_s"] * 1000)
+    models = root / "models" / f"window_{window_ms:03d}ms"
+    data = report.load_report_data(
+        config, metrics=models / "metrics.json", sweep=root / "models" / "sweep.csv",
+        subsets=models / "subsets.csv", importances=models / "importances.csv",
+        predictions=models / "predictions.csv", drops=root / "dataset" / "drops.csv",
+        features=root / "dataset" / "features.csv", bed=root / "bed" / "bed.json",
+        stops=sorted((root / "drops").glob("rho_*/stop.json")))
+    outputs = {name: root / "report" / "generated" / f"{name}.tex"
+               for name in report.GENERATED_FILES}
+    report.write_tex_inputs(data, outputs)
+    return outputs
+
+
+@pytest.fixture(scope="module")
+def full_tree(tmp_path_factory):
+    """The default campaign (100 drops, nine windows), figures and TeX inputs."""
+    root = tmp_path_factory.mktemp("results")
+    made = fake_results.make_fake_results(root, all_snapshots=False)
+    config = made["config"]
+    config["figures"] = {**config["figures"], "dpi": 100}  # PNG resolution does not matter here
+    return {"root": root, "config": config, "figures": _draw_all_figures(root, config),
+            "tex": _write_tex_inputs(root, config)}
+
+
+@pytest.fixture(scope="module")
+def reduced_tree(tmp_path_factory):
+    """The reduced config (8 drops, 3 windows, 2 test drops): small-sample edge cases."""
+    root = tmp_path_factory.mktemp("reduced")
+    config = fake_results.load_config(REPO / "config" / "reduced.yaml")
+    base = fake_results.load_config()
+    for section, values in base.items():  # keys the reduced file leaves to the defaults
+        if isinstance(values, dict):
+            config[section] = {**values, **config.get(section, {})}
+    made = fake_results.make_fake_results(root, config, all_snapshots=False)
+    return {"root": root, "config": made["config"],
+            "figures": _draw_all_figures(root, made["config"]),
+            "tex": _write_tex_inputs(root, made["config"])}
+
+
+def _png_size(path: Path) -> tuple[int, int]:
+    header = path.read_bytes()[:24]
+    assert header[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    return struct.unpack(">II", header[16:24])
+
+
+# -------------------------------------------------------------------------------- figures
+
+FIGURE_NAMES = ["schematic", "correlation", "features_vs_penetration", "predicted_vs_real",
+                "residuals", "distributions", "window_sweep", "trajectories"]
+
+
+@pytest.mark.parametrize("name", FIGURE_NAMES)
+def test_every_figure_is_written_as_pdf_and_png(full_tree, name):
+    pdf, png = full_tree["figures"][name]
+    assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 8_000
+    width, height = _png_size(png)
+    assert width > 350 and height > 250 and png.stat().st_size > 10_000
+    # No temporary file of the atomic write is left behind.
+    assert not list(pdf.parent.glob(".*.tmp"))
+
+
+def test_figures_survive_a_small_campaign(reduced_tree):
+    for pdf, png in reduced_tree["figures"].values():
+        assert pdf.stat().st_size > 5_000
+        _png_size(png)
+
+
+def test_scaled_formatter_shows_si_values_in_display_units():
+    formatter = plotting.ScaledFormatter(1e3)
+    assert formatter.format_ticks([0.010, 0.015, 0.020]) == ["10", "15", "20"]
+    assert formatter.format_ticks([0.0, 0.0025, 0.005]) == ["0.0", "2.5", "5.0"]
+    assert formatter.format_ticks([-0.002, 0.0]) == ["\N{MINUS SIGN}2", "0"]
+
+
+def test_feature_symbols_follow_the_window():
+    at_50 = plotting.feature_quantities(0.05, (0.6, 0.8), (0.8, 1.0))
+    assert at_50["y_m"].symbol == r"y_{50\,\mathrm{ms}}"
+    assert at_50["ay_early_m_s2"].symbol == r"a_{y,30\mathrm{-}40\,\mathrm{ms}}"
+    at_25 = plotting.feature_quantities(0.025, (0.6, 0.8), (0.8, 1.0))
+    assert at_25["ay_late_m_s2"].symbol == r"a_{y,20\mathrm{-}25\,\mathrm{ms}}"
+
+
+def test_kde_is_skipped_for_constant_values():
+    grid = np.linspace(-1, 1, 11)
+    assert plotting.gaussian_kde_curve(np.full(10, 0.3), grid) is None
+    density = plotting.gaussian_kde_curve(np.random.default_rng(0).normal(size=200), grid)
+    assert density is not None and np.all(density > 0)
+
+
+def test_schematic_drop_choice():
+    keys = ["10.500", "44.600", "27.125"]
+    assert plotting.pick_density_key(keys, "max") == "44.600"
+    assert plotting.pick_density_key(keys, "min") == "10.500"
+    assert plotting.pick_density_key(keys, 30) == "27.125"
+
+
+# ----------------------------------------------------------------------------- TeX inputs
+
+def _macros(tree) -> dict[str, str]:
+    return report.parse_macros(tree["tex"]["numbers"].read_text())
+
+
+def test_numbers_equal_the_metrics(full_tree):
+    macros = _macros(full_tree)
+    window_ms = round(full_tree["config"]["features"]["main_window_s"] * 1000)
+    metrics = json.loads((full_tree["root"] / "models" / f"window_{window_ms:03d}ms"
+                          / "metrics.json").read_text())
+    assert macros["NTrain"] == str(metrics["n_train"])
+    assert macros["NTest"] == str(metrics["n_test"])
+    for model, prefix in (("ridge", "Ridge"), ("random_forest", "Forest")):
+        scores = metrics["models"][model]
+        assert macros[f"{prefix}TestRsq"] == report.fmt_r2(scores["test_r2"])
+        assert macros[f"{prefix}CVRsq"] == report.fmt_r2(scores["cv_r2_mean"])
+        assert macros[f"{prefix}CVRsqStd"] == report.fmt_r2(scores["cv_r2_std"])
+        assert macros[f"{prefix}TrainRsq"] == report.fmt_r2(scores["train_r2"])
+        assert macros[f"{prefix}TestMAEMm"] == report.fmt_mm(scores["test_mae_m"])
+        assert macros[f"{prefix}TestRMSEMm"] == report.fmt_mm(scores["test_rmse_m"])
+        assert macros[f"{prefix}WithinTenPercent"] == report.fmt_percent(
+            scores["fraction_within_10pct"])
+        # The plain-number check, independent of the formatter.
+        assert float(macros[f"{prefix}TestRsq"].replace("\\ensuremath{", "").rstrip("}")) == \
+            pytest.approx(scores["test_r2"], abs=5e-4)
+
+
+def test_numbers_equal_the_other_artifacts(full_tree):
+    macros = _macros(full_tree)
+    root = full_tree["root"]
+    drops = plotting.read_drops(root / "dataset" / "drops.csv")
+    bed = json.loads((root / "bed" / "bed.json").read_text())
+    sweep = pd.read_csv(root / "models" / "sweep.csv")
+    assert macros["NDrops"] == str(len(drops))
+    assert macros["NIncluded"] == str(int(drops["included"].sum()))
+    assert macros["BedYSupMm"] == f"{bed['y_sup_m'] * 1e3:.3f}"
+    assert macros["BedGrainCount"] == str(bed["grain_count"])
+    assert macros["ContactGeomMeanMs"] == f"{drops['contact_time_geometric_s'].mean() * 1e3:.2f}"
+    for row in sweep.itertuples():
+        name = {"ridge": "Ridge", "random_forest": "Forest"}[row.model]
+        words = report.window_words(row.window_s)
+        assert macros[f"Sweep{name}TestRsq{words}"] == report.fmt_r2(row.test_r2)
+    used = drops[drops["included"]]
+    assert macros["LabelMaxMm"] == f"{used['penetration_depth_m'].max() * 1e3:.1f}"
+    # The paper's numbers are macros too.
+    assert macros["PaperForestTestRsq"] == "0.951"
+    assert macros["PaperContactMeanMs"] == "26.16"
+
+
+def test_generated_tables(full_tree):
+    metrics_table = full_tree["tex"]["table_metrics"].read_text()
+    assert metrics_table.count(r"\\") == 3 and "Random Forest" in metrics_table
+    features_table = full_tree["tex"]["table_features"].read_text()
+    assert all(q.symbol in features_table
+               for q in plotting.feature_quantities(0.05).values())
+    comparison = full_tree["tex"]["table_comparison"].read_text()
+    for needle in ("0.899", "0.951", "26.16", "Window sweep", "Pearson", "Contact time"):
+        assert needle in comparison
+    assert r"\begin{tabular}" in comparison and r"\end{tabular}" in comparison
+
+
+def test_differences_paragraph_uses_defined_macros(full_tree):
+    defined = set(_macros(full_tree))
+    text = full_tree["tex"]["differences"].read_text()
+    used = set(re.findall(r"\\([A-Z][A-Za-z]+)", text))
+    assert used <= defined, used - defined
+
+
+def test_formatting_helpers():
+    assert report.tex_number(-0.0004, 3) == "0.000"
+    assert report.tex_number(-0.25, 2) == r"\ensuremath{-0.25}"
+    assert report.tex_number(float("nan"), 2) == "n/a"
+    assert report.fmt_sci(7.3e-12) == r"\ensuremath{7.3\times10^{-12}}"
+    assert report.fmt_sci(1e-6) == r"\ensuremath{10^{-6}}"
+    assert report.number_words(75) == "SeventyFive"
+    assert report.number_words(100) == "OneHundred"
+    assert report.format_best_params({"model__alpha": 0.01}) == r"$\alpha{=}0.01$"
+    assert report.format_best_params({"max_depth": None, "n_estimators": 300}) == \
+        r"$n{=}300$, depth${=}\infty$"
+    assert report.feature_set("['y_m', 'ay_early_m_s2']") == {"y_m", "ay_early_m_s2"}
+    assert report.feature_set("y_m;vy_m_s") == {"y_m", "vy_m_s"}
+    with pytest.raises(ValueError):
+        report.Macros().add("Bad1", "x")
+
+
+def test_tex_inputs_of_a_small_campaign(reduced_tree):
+    macros = _macros(reduced_tree)
+    metrics = json.loads((reduced_tree["root"] / "models" / "window_050ms" / "metrics.json")
+                         .read_text())
+    assert macros["NTest"] == str(metrics["n_test"]) and metrics["n_test"] <= 2
+    assert "SweepRidgeTestRsqThirty" in macros and "SweepRidgeTestRsqFirst" in macros
+
+
+# ---------------------------------------------------------------------------------- LaTeX
+
+def _build_report(root: Path) -> Path:
+    """The commands of the `report` rule (workflow/rules/report.smk)."""
+    build_dir = root / "report"
+    shutil.copy(REPORT_SOURCE, build_dir / "report.tex")
+    log = build_dir / "latexmk.log"
+    with open(log, "w") as stream:
+        result = subprocess.run(
+            ["latexmk", "-cd", "-g", "-pdf", "-interaction=nonstopmode", "-halt-on-error",
+             "-outdir=build", str(build_dir / "report.tex")],
+            stdout=stream, stderr=subprocess.STDOUT, timeout=240)
+    assert result.returncode == 0, log.read_text()[-3000:]
+    return build_dir / "build" / "report.pdf"
+
+
+@pytest.mark.skipif(shutil.which("latexmk") is None or shutil.which("pdftotext") is None,
+                    reason="latexmk or pdftotext not installed")
+def test_report_pdf_quotes_the_metrics(full_tree):
+    pdf = _build_report(full_tree["root"])
+    text = subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True,
+                          text=True, check=True).stdout
+    window_ms = round(full_tree["config"]["features"]["main_window_s"] * 1000)
+    metrics = json.loads((full_tree["root"] / "models" / f"window_{window_ms:03d}ms"
+                          / "metrics.json").read_text())
+    for scores in metrics["models"].values():
+        assert f"{scores['test_r2']:.3f}" in text
+    assert "??" not in text, "undefined reference in the report"
+    log = (full_tree["root"] / "report" / "build" / "report.log").read_text()
+    assert "undefined" not in log.lower()

@@ -1,0 +1,72 @@
+# Ridge and Random Forest on the features of each window T_MAX, and the sweep over windows.
+# Uses RESULTS, package_files() and window_ms() from common.smk; logic in penetration/models.py.
+
+# Every configured window once (main_window_s included), keyed by its directory's ms number.
+MODELS_WINDOW_S_BY_MS = {
+    window_ms(float(w)): float(w)
+    for w in sorted({*config["features"]["windows_s"], config["features"]["main_window_s"]})
+}
+MODELS_MAIN_WINDOW_MS = window_ms(config["features"]["main_window_s"])
+
+
+def models_window_s(wildcards):
+    """Window (s) of a window_{ms}ms directory; only configured windows have features."""
+    ms = int(wildcards.window_ms)
+    if ms not in MODELS_WINDOW_S_BY_MS:
+        raise ValueError(f"window {ms} ms is not in features.windows_s / main_window_s")
+    return MODELS_WINDOW_S_BY_MS[ms]
+
+
+def models_settings(wildcards):
+    """The models section minus what cannot change this window's results: n_jobs (the job's
+    threads set the worker count) and, away from the main window, the subsets (not studied
+    there). Params are rerun triggers, so editing those reruns only the jobs they affect."""
+    settings = {key: value for key, value in config["models"].items() if key != "n_jobs"}
+    if int(wildcards.window_ms) != MODELS_MAIN_WINDOW_MS:
+        settings.pop("subsets", None)
+    return settings
+
+
+def models_subset_modes(wildcards):
+    """The feature-subset study (both modes) runs at the main window only: the paper reports it
+    there, and a re-tuned subset costs as much as the window's own grid search. Elsewhere
+    subsets.csv has its header and no rows."""
+    if int(wildcards.window_ms) == MODELS_MAIN_WINDOW_MS:
+        return ["fixed_hyperparameters", "retuned"]
+    return []
+
+
+rule fit_models:
+    input:
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        code=package_files("models", "runtime", "features"),
+    output:
+        metrics=f"{RESULTS}/models/window_{{window_ms}}ms/metrics.json",
+        predictions=f"{RESULTS}/models/window_{{window_ms}}ms/predictions.csv",
+        importances=f"{RESULTS}/models/window_{{window_ms}}ms/importances.csv",
+        subsets=f"{RESULTS}/models/window_{{window_ms}}ms/subsets.csv",
+    wildcard_constraints:
+        window_ms=r"\d{3}",
+    params:
+        models=models_settings,
+        window_s=models_window_s,
+        subset_modes=models_subset_modes,
+    threads: config["models"]["n_jobs"]
+    log:
+        f"{RESULTS}/logs/models/window_{{window_ms}}ms.log",
+    script:
+        "../scripts/fit_models.py"
+
+
+rule sweep_windows:
+    input:
+        metrics=[f"{RESULTS}/models/window_{ms:03d}ms/metrics.json" for ms in MODELS_WINDOW_S_BY_MS],
+        code=package_files("models", "runtime", "features"),
+    output:
+        sweep=f"{RESULTS}/models/sweep.csv",
+    log:
+        f"{RESULTS}/logs/models/sweep.log",
+    localrule: True
+    script:
+        "../scripts/collect_sweep.py"

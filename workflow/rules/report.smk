@@ -1,0 +1,62 @@
+# The LaTeX report: generated TeX inputs (every quoted number), then latexmk.
+#
+# Build directory <results>/report/:
+#   report.tex            copy of report/report.tex (the source stays in the repository)
+#   generated/*.tex       rule tex_inputs: numbers.tex (macros), tables, differences paragraph
+#   build/                latexmk's auxiliary files and the PDF while it is being written
+#   report.pdf            moved there only after latexmk succeeded
+# Figures are not copied: report.tex finds them in <results>/figures/ through \graphicspath.
+import os
+
+REPORT_DIR = f"{RESULTS}/report"
+REPORT_PDF = f"{REPORT_DIR}/report.pdf"
+REPORT_SOURCE = os.path.join(workflow.basedir, "report", "report.tex")
+GENERATED_TEX = ["numbers", "table_metrics", "table_features", "table_comparison", "differences"]
+
+
+rule tex_inputs:
+    input:
+        metrics=f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms/metrics.json",
+        predictions=f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms/predictions.csv",
+        importances=f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms/importances.csv",
+        subsets=f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms/subsets.csv",
+        sweep=f"{RESULTS}/models/sweep.csv",
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        stops=expand(f"{RESULTS}/drops/rho_{{density_key}}/stop.json", density_key=DENSITY_KEYS),
+        code=package_files("report", "plotting", "features", "runtime"),
+    output:
+        **{name: f"{REPORT_DIR}/generated/{name}.tex" for name in GENERATED_TEX},
+    params:
+        # Every configuration value the report quotes, so that a change reruns the rule.
+        settings=config_sections("bed", "material", "simulation", "drop", "campaign",
+                                 "features", "models", "figures"),
+    log:
+        f"{RESULTS}/logs/figures/tex_inputs.log",
+    script:
+        "../scripts/tex_inputs.py"
+
+
+rule report:
+    input:
+        source=REPORT_SOURCE,
+        generated=list(rules.tex_inputs.output),
+        figures=FIGURE_PDFS,
+    output:
+        pdf=REPORT_PDF,
+    params:
+        build_dir=REPORT_DIR,
+    log:
+        f"{RESULTS}/logs/figures/report.log",
+    shell:
+        # latexmk -cd runs pdflatex in the build directory, so \input{generated/...} and
+        # \graphicspath{{../figures/}} resolve there; -g forces a run (Snakemake decided one is
+        # due); the PDF appears at its final path only by a rename after success.
+        """
+        cp {input.source:q} {params.build_dir:q}/report.tex
+        latexmk -cd -g -pdf -interaction=nonstopmode -halt-on-error -outdir=build \
+            {params.build_dir:q}/report.tex > {log:q} 2>&1
+        cp {params.build_dir:q}/build/report.pdf {params.build_dir:q}/.report.pdf.partial
+        mv -f {params.build_dir:q}/.report.pdf.partial {output.pdf:q}
+        """
