@@ -10,7 +10,7 @@ APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended te
                 poppler-utils coreutils
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status
+.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt
 
 all: setup ## Full campaign on config.yaml (settle, 100 drops, models, figures, report), two jobs
 	@echo ">> full campaign on $(CONFIG) with $(JOBS) jobs"
@@ -58,6 +58,10 @@ unit: ## Unit tests only (no LIGGGHTS runs)
 dryrun: ## List the jobs the full campaign would run, without running them
 	@echo ">> dry run on $(CONFIG)"
 	$(SNAKEMAKE) --configfile $(CONFIG) -n --quiet rules
+
+adopt: setup ## After a fresh clone: mark the shipped results/ as current (git does not keep mtimes)
+	@echo ">> snakemake --touch: shipped artifacts adopted, nothing is rerun"
+	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
 
 status: ## Where the campaign stands (reads only the disk; works while `make` runs elsewhere)
 	@PYTHONPATH=workflow $(PYTHON) -m penetration.status --configfile $(CONFIG) --jobs $(JOBS)

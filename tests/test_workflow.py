@@ -119,6 +119,11 @@ def test_trajectories_are_complete_and_free_fall_is_exact_before_contact(reduced
         mass_line = re.search(r"^DROP_INTRUDER count 1 mass (\S+)$",
                               (out / "logs" / "drops" / f"rho_{row.density_key}.log").read_text(), re.M)
         assert float(mass_line.group(1)) == pytest.approx(stop["intruder_mass_kg"], rel=1e-12)
+        # One progress line per block in the runner log, with the wall time.
+        progress = (out / "logs" / "drops" / f"rho_{row.density_key}.runner.log").read_text()
+        blocks = re.findall(r"DROP_BLOCK (\d+) of (\d+) t \S+ depth \S+ mean_speed \S+ wall \d+ s", progress)
+        assert [int(k) for k, _ in blocks] == list(range(1, stop["blocks_run"] + 1))
+        assert {int(cap) for _, cap in blocks} == {config["drop"]["max_blocks"]}
     # The geometric contact time and the first departure from free fall agree to a few rows.
     lag = drops["contact_time_kinematic_s"] - drops["contact_time_geometric_s"]
     assert lag.between(0, 2e-3).all(), lag
