@@ -66,7 +66,7 @@ def test_a_bad_config_fails_before_any_job(tmp_path):
     config = yaml.safe_load(REDUCED.read_text())
     config["campaign"]["density_min_kg_m3"] = 60.0
     bad = tmp_path / "bad.yaml"
-    bad.write_text(yaml.safe_dump(config, sort_keys=False))
+    bad.write_text(yaml.safe_dump(config))
     result = snakemake(tmp_path / "work", "-n", configfile=bad, check=False)
     assert result.returncode != 0
     assert "campaign.density_min_kg_m3" in result.stdout + result.stderr
@@ -142,8 +142,8 @@ def test_a_figure_parameter_reruns_only_figures_and_report(reduced_run, tmp_path
     config = yaml.safe_load(REDUCED.read_text())
     config["figures"]["dpi"] = config["figures"].get("dpi", 150) + 1
     changed = tmp_path / "changed.yaml"
-    # Same key order as the file: Snakemake compares params with their key order (see issue 8 note).
-    changed.write_text(yaml.safe_dump(config, sort_keys=False))
+    # safe_dump sorts the keys: a config in another key order must not look changed.
+    changed.write_text(yaml.safe_dump(config))
     jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
     assert jobs, "a changed figure parameter must rerun the figures"
     assert all(rule.startswith("fig") or rule in {"report", "tex_inputs", "all"} for rule in jobs), jobs
@@ -169,7 +169,7 @@ def test_a_model_grid_change_reruns_models_not_drops(reduced_run, tmp_path):
     config = yaml.safe_load(REDUCED.read_text())
     config["models"]["ridge_alpha"] = config["models"]["ridge_alpha"] + [1000.0]
     changed = tmp_path / "changed.yaml"
-    changed.write_text(yaml.safe_dump(config, sort_keys=False))
+    changed.write_text(yaml.safe_dump(config))
     jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
     assert jobs.get("fit_models", 0) >= 1
     assert not {"settle_bed", "drop", "parse_trajectory", "build_dataset"} & set(jobs), jobs
@@ -181,7 +181,7 @@ def test_a_material_change_reruns_the_settle_and_every_drop(reduced_run, tmp_pat
     changed_config = yaml.safe_load(REDUCED.read_text())
     changed_config["material"]["friction"] = 0.31
     changed = tmp_path / "changed.yaml"
-    changed.write_text(yaml.safe_dump(changed_config, sort_keys=False))
+    changed.write_text(yaml.safe_dump(changed_config))
     jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
     assert jobs["settle_bed"] == 1 and jobs["drop"] == config["campaign"]["size"]
 

@@ -32,9 +32,19 @@ def package_files(*names):
     return [str(PACKAGE_PARENT / "penetration" / f"{name}.py") for name in ("__init__", *names)]
 
 
+def canonical(value):
+    """Nested dicts with sorted keys: Snakemake compares params including key order, so the
+    same config written in another key order must not look changed (and rerun every drop)."""
+    if isinstance(value, dict):
+        return {key: canonical(value[key]) for key in sorted(value)}
+    if isinstance(value, list):
+        return [canonical(item) for item in value]
+    return value
+
+
 def config_sections(*names):
     """The named config sections, passed as params so that a change to them reruns the rule."""
-    return {name: config[name] for name in names}
+    return canonical({name: config[name] for name in names})
 
 
 def window_ms(window_s):

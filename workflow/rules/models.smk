@@ -24,7 +24,7 @@ def models_settings(wildcards):
     settings = {key: value for key, value in config["models"].items() if key != "n_jobs"}
     if int(wildcards.window_ms) != MODELS_MAIN_WINDOW_MS:
         settings.pop("subsets", None)
-    return settings
+    return canonical(settings)
 
 
 def models_subset_modes(wildcards):

@@ -7,7 +7,7 @@ rule sample_densities:
     output:
         table=f"{RESULTS}/campaign/densities.csv",
     params:
-        campaign=config["campaign"],
+        campaign=canonical(config["campaign"]),
     log:
         f"{RESULTS}/logs/sample_densities.log",
     input:
