@@ -96,6 +96,12 @@ def test_reduced_run_produces_every_artifact(reduced_run):
     metrics = json.loads((out / "models" / "window_050ms" / "metrics.json").read_text())
     assert set(metrics["models"]) == {"ridge", "random_forest"}
     assert (out / "report" / "report.pdf").stat().st_size > 10_000
+    # The numbers in the PDF are those of the metrics artifact.
+    text = subprocess.run(["pdftotext", str(out / "report" / "report.pdf"), "-"], capture_output=True,
+                          text=True, check=True).stdout
+    for scores in metrics["models"].values():
+        assert f"{abs(scores['test_r2']):.3f}" in text
+        assert f"{scores['test_mae_m'] * 1000:.2f}" in text
     for png in (out / "figures").glob("*.png"):
         assert png.stat().st_size > 5_000, png
 
