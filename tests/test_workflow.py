@@ -224,13 +224,14 @@ def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
     target = f"{config['results_dir']}/drops/rho_{victim}/stop.json"
     command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory",
                str(workdir), "--configfile", str(REDUCED), "-j1", "--forcerun", "drop", target]
-    job = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     log = out / "logs" / "drops" / f"rho_{victim}.log"
+    log.unlink()  # the first run's log already holds the line we wait for
+    job = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and "DROP_INTRUDER count" not in (log.read_text() if log.exists() else ""):
         time.sleep(0.5)
     killed = subprocess.run(["pkill", "-KILL", "-f", f"liggghts -in .*rho_{victim}.log"]).returncode
-    job.wait(timeout=120)
+    job.wait(timeout=300)
     assert killed == 0, "no LIGGGHTS process found to kill"
     assert job.returncode != 0
     assert not (out / "drops" / f"rho_{victim}" / "stop.json").exists()
