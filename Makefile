@@ -6,8 +6,8 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 JOBS ?= 2
 CONFIG ?= config.yaml
 REDUCED := config/reduced.yaml
-APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra \
-                poppler-utils coreutils
+APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
+                texlive-fonts-recommended poppler-utils coreutils
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
 .PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt
