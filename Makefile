@@ -7,7 +7,7 @@ JOBS ?= 2
 CONFIG ?= config.yaml
 REDUCED := config/reduced.yaml
 APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
-                texlive-fonts-recommended poppler-utils coreutils
+                texlive-fonts-recommended poppler-utils coreutils procps
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
 .PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt
