@@ -16,6 +16,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -111,6 +112,11 @@ class Interrupted(BaseException):
 @contextlib.contextmanager
 def _terminate_raises():
     """Turn SIGTERM into an exception, so that the cleanup in run_deck runs."""
+    if threading.current_thread() is not threading.main_thread():
+        # Only the main thread may set handlers (calibrate.py runs drops in threads).
+        yield
+        return
+
     def handler(signum, frame):
         raise Interrupted(f"signal {signum}")
     previous = signal.signal(signal.SIGTERM, handler)
