@@ -223,7 +223,7 @@ def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
     before = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in keys if k != victim}
     target = f"{config['results_dir']}/drops/rho_{victim}/stop.json"
     command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory",
-               str(workdir), "--configfile", str(REDUCED), "-j1", "--forcerun", "drop", target]
+               str(workdir), "--configfile", str(REDUCED), "-j1", "--force", target]
     log = out / "logs" / "drops" / f"rho_{victim}.log"
     log.unlink()  # the first run's log already holds the line we wait for
     job = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
