@@ -236,8 +236,10 @@ def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
     assert job.returncode != 0
     assert not (out / "drops" / f"rho_{victim}" / "stop.json").exists()
     assert not list((out / "drops" / f"rho_{victim}").glob(".drop-*")), "temporary folder left behind"
-    jobs = planned_jobs(snakemake(workdir, "-n").stdout)
-    assert jobs["drop"] == 1 and "settle_bed" not in jobs
-    snakemake(workdir, "-j2")  # restores the run for the other tests
+    # Snakemake plans a missing intermediate only when a target needs it: ask for the drop.
+    jobs = planned_jobs(snakemake(workdir, "-n", target).stdout)
+    assert jobs == {"drop": 1}, jobs
+    snakemake(workdir, "-j2", target)
+    snakemake(workdir, "-j2")  # brings the downstream artifacts up to date again
     after = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in before}
     assert after == before, "finished drops were touched"
