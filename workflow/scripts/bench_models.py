@@ -4,7 +4,8 @@ Builds a synthetic campaign shaped like the real one (100 drops, rho ~ U[10, 45]
 nine windows of config.yaml), then runs, in this one process and in the workflow's order,
 ``fit_models`` for every window (subset study at the main window only, as the rule does)
 and ``sweep_windows``, with the config's grids and n_jobs. Under Snakemake each job is a new
-process, which adds interpreter start-up and process-pool spawn (~2-3 s per job) on top.
+process: interpreter and imports (~1 s) and, with n_jobs > 1, GridSearchCV's worker processes
+importing sklearn again (~1-2 s) come on top, ~3 s per job when jobs run one at a time.
 
     .venv/bin/python workflow/scripts/bench_models.py [--config config.yaml] [--drops 100]
         [--parallel-windows 2]   # two windows at once, n_jobs/2 each
