@@ -259,6 +259,15 @@ def fit_models(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, con
 
 # ---------------------------------------------------------------------------------------- tree
 
+def write_benchmark(path: Path, wall_s: float, cpu_s: float, max_rss_mb: float) -> None:
+    """A Snakemake benchmark file as Snakemake 8 writes it (tab-separated, one row)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    minutes, seconds = divmod(int(wall_s), 60)
+    path.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+                    f"{wall_s:.2f}\t0:{minutes:02d}:{seconds:02d}\t{max_rss_mb:.2f}\t627.33\t87.15\t100.93\t"
+                    f"0.04\t8.20\t68.85\t{cpu_s:.2f}\n")
+
+
 def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int | None = None,
                       seed: int = 7, capped_drop: bool = True,
                       all_snapshots: bool = True,
@@ -269,7 +278,7 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
     drops/rho_<key>/{snapshot_050ms.csv, snapshot_final.csv, stop.json},
     trajectories/rho_<key>.csv.gz, dataset/{drops.csv, features.csv},
     models/window_<ms>ms/{metrics.json, predictions.csv, importances.csv, subsets.csv},
-    models/sweep.csv.
+    models/sweep.csv, benchmarks/{settle.tsv, drops/rho_<key>.tsv}.
     densities_kg_m3 replaces the random draw (e.g. the campaign's own densities, so that a
     Snakemake run over the fake tree finds the files its DENSITY_KEYS name).
     all_snapshots=False writes the two bed snapshots only for the densest drop (the one the
@@ -300,6 +309,7 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
         "timestep_s": config["simulation"]["timestep_s"],
     }
     (root / "bed" / "bed.json").write_text(json.dumps(bed_meta, indent=2))
+    write_benchmark(root / "benchmarks" / "settle.tsv", bed_meta["wall_time_s"] + 2.0, 110.2, 129.8)
 
     cfg_campaign = config["campaign"]
     densities = rng.uniform(cfg_campaign["density_min_kg_m3"], cfg_campaign["density_max_kg_m3"],
@@ -334,6 +344,7 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
             "density_kg_m3": rho, **stop, "intruder_mass_kg": mass, "intruder_radius_m": radius,
             "intruder_x0_m": x0, "intruder_y0_m": y0, "wall_time_s": wall,
             "physical_time_s": float(trajectory["time_s"].iloc[-1])}, indent=2))
+        write_benchmark(root / "benchmarks" / "drops" / f"rho_{key}.tsv", wall + 1.5, 0.97 * wall, 130.5)
         snapshot_time = config["drop"]["snapshot_time_s"]
         snapshots = (("snapshot_050ms.csv", snapshot_time),
                      ("snapshot_final.csv", float(trajectory["time_s"].iloc[-1])))

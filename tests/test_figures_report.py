@@ -18,7 +18,8 @@ import pandas as pd
 import pytest
 
 import fake_results
-from penetration import plotting, report
+from penetration import costs, plotting, report
+from penetration.dataset import density_key_of_path, load_stop
 
 REPO = Path(__file__).resolve().parent.parent
 REPORT_SOURCE = REPO / "report" / "report.tex"
@@ -64,12 +65,26 @@ def _draw_all_figures(root: Path, config: dict) -> dict[str, tuple[Path, Path]]:
                 root / "trajectories" / f"rho_{row.density_key}.csv.gz"))
              for row in drops.itertuples()], bed["y_sup_m"], contact, window),
     }
+    figures["drop_costs"] = lambda: plotting.drop_costs_figure(_costs(root, config)[0])
     paths = {}
     for name, draw in figures.items():
         pdf, png = root / "figures" / f"{name}.pdf", root / "figures" / f"{name}.png"
         plotting.save_figure(draw(), pdf, png, dpi=config["figures"]["dpi"])
         paths[name] = (pdf, png)
     return paths
+
+
+def _costs(root: Path, config: dict):
+    """What rule campaign_costs computes."""
+    stop_paths = sorted((root / "drops").glob("rho_*/stop.json"))
+    stops = {density_key_of_path(p): load_stop(p) for p in stop_paths}
+    benchmarks = {density_key_of_path(p): costs.read_benchmark(p)
+                  for p in sorted((root / "benchmarks" / "drops").glob("rho_*.tsv"))}
+    table = costs.drop_costs(stops, benchmarks)
+    bed = json.loads((root / "bed" / "bed.json").read_text())
+    totals = costs.summary(table, costs.read_benchmark(root / "benchmarks" / "settle.tsv"),
+                           bed["grain_count"], config["simulation"]["timestep_s"])
+    return table, totals
 
 
 def _write_tex_inputs(root: Path, config: dict) -> dict[str, Path]:
@@ -84,6 +99,8 @@ def _write_tex_inputs(root: Path, config: dict) -> dict[str, Path]:
     outputs = {name: root / "report" / "generated" / f"{name}.tex"
                for name in report.GENERATED_FILES}
     report.write_tex_inputs(data, outputs)
+    outputs["costs"] = root / "report" / "generated" / "costs.tex"
+    outputs["costs"].write_text(costs.costs_tex(*_costs(root, config)))
     return outputs
 
 
@@ -122,7 +139,7 @@ def _png_size(path: Path) -> tuple[int, int]:
 # -------------------------------------------------------------------------------- figures
 
 FIGURE_NAMES = ["schematic", "correlation", "features_vs_penetration", "predicted_vs_real",
-                "residuals", "distributions", "window_sweep", "trajectories"]
+                "residuals", "distributions", "window_sweep", "trajectories", "drop_costs"]
 
 
 @pytest.mark.parametrize("name", FIGURE_NAMES)
@@ -294,3 +311,22 @@ def test_report_pdf_quotes_the_metrics(full_tree):
     assert "??" not in text, "undefined reference in the report"
     log = (full_tree["root"] / "report" / "build" / "report.log").read_text()
     assert "undefined" not in log.lower()
+
+
+def test_cost_appendix_equals_the_benchmarks(full_tree):
+    """The cost macros and table come from the benchmark files and stop records."""
+    root = full_tree["root"]
+    text = full_tree["tex"]["costs"].read_text()
+    macros = report.parse_macros(text)
+    walls = [costs.read_benchmark(p)["job_wall_time_s"]
+             for p in sorted((root / "benchmarks" / "drops").glob("rho_*.tsv"))]
+    assert macros["CostDrops"] == str(len(walls))
+    assert macros["CostDropMeanS"] == f"{np.mean(walls):.0f}"
+    assert macros["CostDropMaxS"] == f"{max(walls):.0f}"
+    settle = costs.read_benchmark(root / "benchmarks" / "settle.tsv")["job_wall_time_s"]
+    assert macros["CostSerialH"] == f"{(settle + sum(walls)) / 3600:.2f}"
+    table, _ = _costs(root, full_tree["config"])
+    groups = costs.by_stop_time(table)
+    assert groups["drops"].sum() == len(walls)
+    for row in groups.itertuples():  # one table line per stop time, with its drop count
+        assert f"\n{row.physical_time_s * 1e3:.0f} & {row.drops} &" in text

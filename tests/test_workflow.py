@@ -104,6 +104,11 @@ def test_reduced_run_produces_every_artifact(reduced_run):
         assert f"{scores['test_mae_m'] * 1000:.2f}" in text
     for png in (out / "figures").glob("*.png"):
         assert png.stat().st_size > 5_000, png
+    # The cost appendix: one row per drop, job times from the benchmark files.
+    costs = pd.read_csv(out / "benchmarks" / "drop_costs.csv", dtype={"density_key": str})
+    assert sorted(costs["density_key"]) == sorted(drops["density_key"])
+    assert (costs["job_wall_time_s"] >= costs["liggghts_wall_time_s"]).all()
+    assert "What the campaign cost" in text
 
 
 @pytest.mark.e2e

@@ -97,8 +97,9 @@ def load_stop(path) -> dict:
 
 
 def density_key_of_path(path) -> str:
-    """The density key in a drop's file or folder name, e.g. .../rho_27.125/stop.json -> '27.125'."""
-    match = re.search(rf"rho_({DENSITY_KEY_PATTERN})(?:/|\.csv)", Path(path).as_posix())
+    """The density key in a drop's file or folder name, e.g. .../rho_27.125/stop.json -> '27.125'
+    (also trajectories rho_27.125.csv.gz and benchmarks rho_27.125.tsv)."""
+    match = re.search(rf"rho_({DENSITY_KEY_PATTERN})(?:/|\.csv|\.tsv)", Path(path).as_posix())
     if not match:
         raise ValueError(f"{path}: no density key (rho_<number>) in the path")
     return match.group(1)

@@ -602,3 +602,48 @@ def trajectories_figure(drops: Sequence[DropTrajectory], y_sup_m: float, contact
                ncol=len(handles) if len(handles) < 4 else 2,
                handlelength=1.8, columnspacing=1.2)
     return fig
+
+
+# ---------------------------------------------------------------------- appendix: drop costs
+
+def drop_costs_figure(costs: pd.DataFrame) -> Figure:
+    """Wall time of every drop job against its density (left) and its simulated time (right,
+    with the job's CPU time as open circles: wall time also counts waiting for a shared core).
+
+    Colour is the stop time (blocks run x block time), so the two panels together show that the
+    cost follows the simulated time and the simulated time follows the density.
+    """
+    fig = new_figure(FULL_WIDTH_IN, 2.9)
+    by_density, by_time = fig.subplots(1, 2)
+    stop_times = np.sort(costs["physical_time_s"].unique())
+    cmap = plt.get_cmap("plasma")
+    for index, stop_time in enumerate(stop_times):
+        rows = costs[costs["physical_time_s"] == stop_time]
+        colour = cmap(index / max(len(stop_times) - 1, 1) * 0.78)  # plasma's end is too pale
+        label = f"{stop_time * MS_PER_S:.0f} ms ({len(rows)})"
+        by_density.scatter(rows["density_kg_m3"], rows["job_wall_time_s"], s=14, color=colour, label=label)
+        by_time.scatter(rows["physical_time_s"], rows["job_wall_time_s"], s=14, color=colour)
+        by_time.scatter(rows["physical_time_s"], rows["cpu_time_s"], s=14, marker="o",
+                        facecolors="none", edgecolors=colour, linewidths=0.8)
+    capped = costs[costs["stop_reason"] == "capped"]
+    if not capped.empty:
+        by_density.scatter(capped["density_kg_m3"], capped["job_wall_time_s"], s=40, marker="x",
+                           color="k", label="capped")
+    simulated = costs["physical_time_s"].to_numpy()
+    wall = costs["job_wall_time_s"].to_numpy()
+    per_second = float(np.sum(wall * simulated) / np.sum(simulated**2))  # fit through the origin
+    grid = np.linspace(0, simulated.max() * 1.05, 2)
+    by_time.plot(grid, per_second * grid, color="0.4", linewidth=1,
+                 label=f"{per_second:.0f} s of wall time per simulated s")
+    by_density.set_xlabel(DENSITY_QUANTITY.label)
+    by_density.set_ylabel("drop job wall time (s)")
+    by_density.legend(title="stop time (drops)", loc="upper left", fontsize=7, title_fontsize=7)
+    set_axis_scale(by_time.xaxis, MS_PER_S)
+    by_time.set_xlabel("simulated time (ms)")
+    by_time.set_ylabel("drop job time (s)")
+    by_time.set_xlim(0, simulated.max() * 1.05)
+    by_time.set_ylim(0, wall.max() * 1.08)
+    by_time.scatter([], [], s=14, color="0.4", label="wall time")
+    by_time.scatter([], [], s=14, facecolors="none", edgecolors="0.4", label="CPU time")
+    by_time.legend(loc="upper left")
+    return fig

@@ -14,6 +14,7 @@ FIGURE_NAMES = [
     "distributions",
     "window_sweep",
     "trajectories",
+    "drop_costs",
 ]
 # Every figure output, for `rule all` and the report.
 FIGURE_FILES = [f"{FIGURES}/{name}.{ext}" for name in FIGURE_NAMES for ext in ("pdf", "png")]
@@ -176,3 +177,18 @@ rule figure_trajectories:
 rule figures:
     input:
         FIGURE_FILES,
+
+
+rule figure_drop_costs:
+    input:
+        table=rules.campaign_costs.output.table,
+        code=package_files("plotting", "features", "runtime"),
+    output:
+        pdf=f"{FIGURES}/drop_costs.pdf",
+        png=FIGURE_PNG["drop_costs"],
+    params:
+        dpi=FIGURE_DPI,
+    log:
+        f"{FIGURE_LOGS}/drop_costs.log",
+    script:
+        "../scripts/fig_drop_costs.py"

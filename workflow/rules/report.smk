@@ -38,10 +38,24 @@ rule tex_inputs:
         "../scripts/tex_inputs.py"
 
 
+rule tex_costs:
+    input:
+        table=rules.campaign_costs.output.table,
+        summary=rules.campaign_costs.output.summary,
+        code=package_files("costs", "dumps", "runtime"),
+    output:
+        tex=f"{REPORT_DIR}/generated/costs.tex",
+    log:
+        f"{RESULTS}/logs/figures/tex_costs.log",
+    script:
+        "../scripts/tex_costs.py"
+
+
 rule report:
     input:
         source=REPORT_SOURCE,
         generated=list(rules.tex_inputs.output),
+        costs=rules.tex_costs.output.tex,
         figures=FIGURE_PDFS,
     output:
         pdf=REPORT_PDF,

@@ -70,3 +70,22 @@ rule drop:
 rule simulations:
     input:
         expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
+
+
+rule campaign_costs:
+    # What the campaign cost (wall, CPU, memory per job), from the jobs' benchmark files.
+    input:
+        stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
+        benchmarks=expand(f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv", density_key=DENSITY_KEYS),
+        settle_benchmark=f"{RESULTS}/benchmarks/settle.tsv",
+        bed=rules.settle_bed.output.meta,
+        code=package_files("costs", "dataset", "dumps", "runtime", "campaign", "features"),
+    output:
+        table=f"{RESULTS}/benchmarks/drop_costs.csv",
+        summary=f"{RESULTS}/benchmarks/campaign_costs.json",
+    params:
+        timestep_s=config["simulation"]["timestep_s"],
+    log:
+        f"{RESULTS}/logs/campaign_costs.log",
+    script:
+        "../scripts/collect_costs.py"

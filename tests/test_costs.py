@@ -1,0 +1,41 @@
+"""The campaign's cost table: Snakemake benchmark files and stop records (issue 11)."""
+import numpy as np
+import pytest
+
+from penetration import costs
+from penetration.dumps import MalformedFileError
+
+
+def test_benchmark_file_is_read_with_units_and_missing_values(tmp_path):
+    path = tmp_path / "rho_12.500.tsv"
+    path.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+                    "102.23\t0:01:42\tNA\t628.57\t67.68\t89.10\t0.54\t8.82\t66.22\t68.06\n")
+    values = costs.read_benchmark(path)
+    assert values["job_wall_time_s"] == 102.23 and values["cpu_time_s"] == 68.06
+    assert np.isnan(values["max_rss_MB"])
+
+
+@pytest.mark.parametrize("text", ["", "s\tcpu_time\n", "wall\tcpu\n1\t2\n"])
+def test_broken_benchmark_file_names_the_file(tmp_path, text):
+    path = tmp_path / "rho_12.500.tsv"
+    path.write_text(text)
+    with pytest.raises(MalformedFileError, match="rho_12.500.tsv"):
+        costs.read_benchmark(path)
+
+
+def test_cost_summary_by_hand():
+    stops = {"10.000": {"density_kg_m3": 10.0, "blocks_run": 4, "physical_time_s": 0.2, "stop_reason": "slowed",
+                        "wall_time_s": 90.0},
+             "40.000": {"density_kg_m3": 40.0, "blocks_run": 6, "physical_time_s": 0.3, "stop_reason": "slowed",
+                        "wall_time_s": 138.0}}
+    benchmarks = {"10.000": {"job_wall_time_s": 100.0, "cpu_time_s": 95.0, "max_rss_MB": 120.0},
+                  "40.000": {"job_wall_time_s": 150.0, "cpu_time_s": 140.0, "max_rss_MB": 131.0}}
+    table = costs.drop_costs(stops, benchmarks)
+    totals = costs.summary(table, {"job_wall_time_s": 50.0}, grain_count=99, timestep_s=1e-6)
+    assert totals["drop_job_wall_time_total_s"] == 250.0
+    assert totals["drop_overhead_fraction"] == pytest.approx((250 - 228) / 250)
+    assert totals["wall_time_per_simulated_second"] == pytest.approx(228 / 0.5)
+    # 0.5 s / 1e-6 s = 5e5 steps of 100 atoms, in 228 s of LIGGGHTS
+    assert totals["atom_steps_per_second"] == pytest.approx(5e7 / 228)
+    assert totals["serial_total_h"] == pytest.approx(300 / 3600)
+    assert list(costs.by_stop_time(table)["drops"]) == [1, 1]

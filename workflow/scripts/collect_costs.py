@@ -1,0 +1,19 @@
+"""Snakemake adapter: wall and CPU time of the settle and of every drop, as a table and totals."""
+from penetration import costs
+from penetration.dataset import density_key_of_path, load_stop
+from penetration.runtime import atomic_path, logged, read_json, write_json
+
+with logged(snakemake.log[0]) as log:
+    i = snakemake.input
+    stops = {density_key_of_path(p): load_stop(p) for p in i.stops}
+    benchmarks = {density_key_of_path(p): costs.read_benchmark(p) for p in i.benchmarks}
+    table = costs.drop_costs(stops, benchmarks)
+    bed = read_json(i.bed)
+    totals = costs.summary(table, costs.read_benchmark(i.settle_benchmark), bed["grain_count"],
+                           snakemake.params.timestep_s)
+    with atomic_path(snakemake.output.table) as tmp:
+        table.to_csv(tmp, index=False, float_format="%.6g")
+    write_json(snakemake.output.summary, totals)
+    log.info("%d drops: %.2f h of drop jobs, mean %.0f s, overhead %.1f %% of a job",
+             totals["drops"], totals["drop_job_wall_time_total_s"] / 3600,
+             totals["drop_job_wall_time_mean_s"], 100 * totals["drop_overhead_fraction"])
