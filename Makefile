@@ -10,7 +10,7 @@ APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended te
                 texlive-fonts-recommended poppler-utils coreutils procps
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt
+.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt verify bench
 
 all: setup ## Full campaign on config.yaml (settle, 100 drops, models, figures, report), two jobs
 	@echo ">> full campaign on $(CONFIG) with $(JOBS) jobs"
@@ -62,6 +62,10 @@ dryrun: ## List the jobs the full campaign would run, without running them
 adopt: setup ## After a fresh clone: mark the shipped results/ as current (git does not keep mtimes)
 	@echo ">> snakemake --touch: shipped artifacts adopted, nothing is rerun"
 	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
+
+verify: ## Rerun VERIFY_DROPS (2) shipped drops at random; check they are bit-identical
+	$(PYTHON) workflow/scripts/verify.py --configfile $(CONFIG) --drops $(or $(VERIFY_DROPS),2) \
+	    $(if $(VERIFY_SEED),--seed $(VERIFY_SEED)) --jobs $(JOBS)
 
 status: ## Where the campaign stands (reads only the disk; works while `make` runs elsewhere)
 	@PYTHONPATH=workflow $(PYTHON) -m penetration.status --configfile $(CONFIG) --jobs $(JOBS)

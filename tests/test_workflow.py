@@ -5,6 +5,7 @@ in a temporary folder, with Debian's liggghts binary.
 """
 import json
 import math
+import os
 import re
 import shutil
 import subprocess
@@ -248,3 +249,56 @@ def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
     snakemake(workdir, "-j2")  # brings the downstream artifacts up to date again
     after = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in before}
     assert after == before, "finished drops were touched"
+
+
+@pytest.mark.e2e
+def test_a_capped_drop_is_recorded_and_kept_or_excluded_by_the_policy(reduced_run, tmp_path):
+    """A real drop cut off by the block cap (max_blocks 1): marked capped, counted, and used by the
+    models only under `drop.capped_drops: keep`."""
+    source, config = reduced_run
+    workdir = tmp_path / "work"
+    shutil.copytree(source, workdir, symlinks=True)  # the shared run stays as it is for other tests
+    out = results(workdir, config)
+    keys = list(pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key)
+    victim = keys[0]
+    capped = yaml.safe_load(REDUCED.read_text())
+    capped["drop"]["max_blocks"] = 1  # one 50 ms block: no intruder is at rest by then
+    policies = {}
+    for policy in ("exclude", "keep"):
+        capped["drop"]["capped_drops"] = policy
+        policies[policy] = tmp_path / f"{policy}.yaml"
+        policies[policy].write_text(yaml.safe_dump(capped))
+    target = f"{config['results_dir']}/drops/rho_{victim}/stop.json"
+    snakemake(workdir, "-j1", "--force", target, configfile=policies["exclude"])
+    stop = json.loads((out / "drops" / f"rho_{victim}" / "stop.json").read_text())
+    assert (stop["stop_reason"], stop["blocks_run"]) == ("capped", 1)
+
+    # The other drops keep their finished runs (mtime triggers only); the dataset is rebuilt.
+    for policy, included in (("exclude", False), ("keep", True)):
+        snakemake(workdir, "-j2", "--rerun-triggers", "mtime", "--forcerun", "build_dataset",
+                  configfile=policies[policy])
+        drops = pd.read_csv(out / "dataset" / "drops.csv", dtype={"density_key": str}).set_index("density_key")
+        assert drops.loc[victim, "stop_reason"] == "capped"
+        assert bool(drops.loc[victim, "included"]) is included
+        assert (drops.drop(index=victim)["stop_reason"] == "slowed").all()
+        summary = json.loads((out / "dataset" / "summary.json").read_text())
+        assert (summary["capped_drops"], summary["excluded_drops"], summary["capped_policy"]) == \
+            (1, 0 if included else 1, policy)
+        metrics = json.loads((out / "models" / "window_050ms" / "metrics.json").read_text())
+        assert metrics["n_train"] + metrics["n_test"] == len(keys) - (0 if included else 1)
+        numbers = (out / "report" / "generated" / "numbers.tex").read_text()
+        assert "\\newcommand{\\NCapped}{1}" in numbers
+        status = subprocess.run([sys.executable, "-m", "penetration.status", "--configfile", str(policies[policy])],
+                                cwd=workdir, capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(REPO / "workflow")})
+        assert "1 capped" in status.stdout, status.stdout + status.stderr
+
+
+@pytest.mark.e2e
+def test_make_verify_reruns_a_shipped_drop_bit_identically(reduced_run):
+    workdir, _ = reduced_run
+    result = subprocess.run([sys.executable, str(REPO / "workflow" / "scripts" / "verify.py"), "--configfile",
+                             str(REDUCED), "--drops", "1", "--seed", "3", "--jobs", "1"],
+                            cwd=workdir, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "verify: 5 of 5 files identical" in result.stdout, result.stdout
+    assert "seed 3" in result.stdout

@@ -42,9 +42,17 @@ def canonical(value):
     return value
 
 
-def config_sections(*names):
-    """The named config sections, passed as params so that a change to them reruns the rule."""
-    return canonical({name: config[name] for name in names})
+def config_sections(*names, omit=()):
+    """The named config sections, passed as params so that a change to them reruns the rule.
+
+    omit: dotted keys the rule does not use, e.g. "drop.capped_drops" (a dataset policy that
+    must not rerun the drops).
+    """
+    sections = {name: dict(config[name]) for name in names}
+    for dotted in omit:
+        section, _, key = dotted.partition(".")
+        sections[section].pop(key, None)
+    return canonical(sections)
 
 
 def window_ms(window_s):

@@ -54,7 +54,7 @@ rule drop:
         snapshot_final=f"{RESULTS}/drops/rho_{{density_key}}/snapshot_final.csv",
         stop=f"{RESULTS}/drops/rho_{{density_key}}/stop.json",
     params:
-        settings=config_sections(*SIMULATION_SECTIONS, "drop"),
+        settings=config_sections(*SIMULATION_SECTIONS, "drop", omit=["drop.capped_drops"]),
     log:
         liggghts=f"{RESULTS}/logs/drops/rho_{{density_key}}.log",
         runner=f"{RESULTS}/logs/drops/rho_{{density_key}}.runner.log",

@@ -1,0 +1,35 @@
+"""make verify's comparison: byte equality of every drop output, stop record without wall time."""
+import json
+
+from penetration import verify
+
+
+def _drop(folder, trajectory="step time\n0 0.0\n", wall=90.0, blocks=5):
+    folder.mkdir(parents=True)
+    for name in verify.COMPARED_FILES:
+        (folder / name).write_text(trajectory if name == "trajectory.txt" else f"{name}\n")
+    (folder / "stop.json").write_text(json.dumps({"blocks_run": blocks, "wall_time_s": wall}))
+    return folder
+
+
+def test_identical_drops_differ_only_in_wall_time(tmp_path):
+    rows = verify.compare_drop(_drop(tmp_path / "a"), _drop(tmp_path / "b", wall=120.5))
+    assert [r["file"] for r in rows] == [*verify.COMPARED_FILES, "stop.json"]
+    assert all(r["identical"] for r in rows)
+
+
+def test_one_changed_byte_or_stop_field_is_a_difference(tmp_path):
+    shipped = _drop(tmp_path / "a")
+    rows = verify.compare_drop(shipped, _drop(tmp_path / "b", trajectory="step time\n0 0.1\n", blocks=6))
+    verdict = {r["file"]: r["identical"] for r in rows}
+    assert verdict["trajectory.txt"] is False and verdict["stop.json"] is False
+    assert verdict["blocks.txt"] is True
+    assert rows[-1]["differing_fields"] == ["blocks_run"]
+    assert any("DIFFERENT" in line for line in verify.format_rows("10.000", rows))
+
+
+def test_pick_is_seeded_and_bounded():
+    keys = [f"{k:.3f}" for k in range(10, 30)]
+    assert verify.pick(keys, 3, seed=4) == verify.pick(list(reversed(keys)), 3, seed=4)
+    assert len(set(verify.pick(keys, 3, seed=4))) == 3
+    assert verify.pick(keys, 50, seed=1) == sorted(keys)
