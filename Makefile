@@ -67,6 +67,10 @@ verify: ## Rerun VERIFY_DROPS (2) shipped drops at random; check they are bit-id
 	$(PYTHON) workflow/scripts/verify.py --configfile $(CONFIG) --drops $(or $(VERIFY_DROPS),2) \
 	    $(if $(VERIFY_SEED),--seed $(VERIFY_SEED)) --jobs $(JOBS)
 
+bench: ## Benchmark this machine (shipped campaign, workflow overhead, post-processing, reduced run): ~8 min
+	$(PYTHON) workflow/scripts/bench_campaign.py --configfile $(CONFIG) \
+	    --out results/benchmarks/bench-$$(date +%Y%m%d).txt $(BENCH_FLAGS)
+
 status: ## Where the campaign stands (reads only the disk; works while `make` runs elsewhere)
 	@PYTHONPATH=workflow $(PYTHON) -m penetration.status --configfile $(CONFIG) --jobs $(JOBS)
 

@@ -343,7 +343,9 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
         (drop_dir / "stop.json").write_text(json.dumps({
             "density_kg_m3": rho, **stop, "intruder_mass_kg": mass, "intruder_radius_m": radius,
             "intruder_x0_m": x0, "intruder_y0_m": y0, "wall_time_s": wall,
-            "physical_time_s": float(trajectory["time_s"].iloc[-1])}, indent=2))
+            "physical_time_s": float(trajectory["time_s"].iloc[-1]),
+            "steps": int(round(float(trajectory["time_s"].iloc[-1]) / config["simulation"]["timestep_s"]))},
+            indent=2))
         write_benchmark(root / "benchmarks" / "drops" / f"rho_{key}.tsv", wall + 1.5, 0.97 * wall, 130.5)
         snapshot_time = config["drop"]["snapshot_time_s"]
         snapshots = (("snapshot_050ms.csv", snapshot_time),

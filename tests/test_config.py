@@ -49,6 +49,8 @@ def test_default_and_reduced_configs_are_valid():
     ("models.test_fraction", 1.0, "models.test_fraction"),
     ("models.test_fraction", 0, "models.test_fraction"),
     ("drop.block_time_s", 0.0500005, "drop.block_time_s"),  # not a whole number of steps
+    ("simulation.drop_timestep_s", 3e-7, "simulation.output_interval_s"),  # 5e-4 / 3e-7 steps
+    ("simulation.drop_timestep_s", -2e-6, "simulation.drop_timestep_s"),
     ("material.youngs_modulus_Pa", 5e9, "material.youngs_modulus_Pa"),
     ("bed.seed", 17, "bed.seed"),
     ("drop.placement", "above", "drop.placement"),
@@ -86,3 +88,15 @@ def test_density_draw_is_seeded_uniform_and_keyed():
 def test_density_keys_must_be_plain_numbers(key):
     with pytest.raises(ValueError, match="not a plain number"):
         campaign.parse_density_key(key)
+
+
+def test_drops_may_run_with_their_own_time_step():
+    from penetration.steps import drop_stage
+    config = validate(with_value("simulation.drop_timestep_s", 2e-6))
+    drops = drop_stage(config)
+    assert drops["simulation"]["timestep_s"] == 2e-6
+    assert config["simulation"]["timestep_s"] == 1e-6  # the settle's, not modified
+    assert step_counts(drops)["block_steps"] == 25000 and step_counts(drops)["output_steps"] == 250
+    assert step_counts(config)["settle_check_steps"] == 10000  # the settle keeps its own step
+    default = validate(with_value("simulation.drop_timestep_s", None))
+    assert drop_stage(default)["simulation"]["timestep_s"] == default["simulation"]["timestep_s"]

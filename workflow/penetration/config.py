@@ -14,7 +14,7 @@ from typing import Any
 import jsonschema
 import yaml
 
-from .steps import ConfigError, step_counts, steps_of  # noqa: F401  (re-exported)
+from .steps import ConfigError, drop_stage, step_counts, steps_of  # noqa: F401  (re-exported)
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
 
@@ -82,7 +82,8 @@ def _require(condition: bool, message: str) -> None:
 def check_consistency(config: dict) -> None:
     """Rules that involve several keys. Raises ConfigError naming the keys."""
     bed, drop, camp, feat, sim = (config[k] for k in ("bed", "drop", "campaign", "features", "simulation"))
-    counts = step_counts(config)
+    step_counts(config)  # every settle duration a whole number of settle steps
+    counts = step_counts(drop_stage(config))
     _require(counts["block_steps"] % counts["output_steps"] == 0,
              "config key 'drop.block_time_s' must be a whole number of 'simulation.output_interval_s'")
     _require(counts["snapshot_steps"] % counts["output_steps"] == 0,

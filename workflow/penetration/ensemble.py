@@ -22,6 +22,7 @@ import pandas as pd
 from . import features as feat
 from . import liggghts, trajectory
 from .runtime import read_json
+from .steps import drop_stage
 
 OUTPUT_NAMES = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
                 "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
@@ -67,6 +68,7 @@ def run_member(config: dict, bed_dir: Path, density_kg_m3: float, x0_offset_m: f
 
 
 def summary_row(config: dict, bed_meta: dict, trajectory_path: Path, stop: dict, x0_offset_m: float) -> dict:
+    config = drop_stage(config)
     traj = trajectory.read_raw(trajectory_path, config["simulation"]["output_interval_s"])
     fcfg = config["features"]
     return {

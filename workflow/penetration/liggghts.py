@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from . import dumps
-from .steps import step_counts
+from .steps import drop_stage, step_counts
 from .runtime import atomic_path, write_json
 
 DECKS_DIR = Path(__file__).resolve().parents[2] / "decks"
@@ -170,9 +170,7 @@ def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path
     """
     if shutil.which(executable) is None:
         raise LiggghtsError(f"LIGGGHTS executable {executable!r} not found (install Debian's 'liggghts')")
-    args = [executable, "-in", str(deck), "-log", str(log_path)]
-    for name, value in variables.items():
-        args += ["-var", name, str(value)]
+    args = deck_command(executable, deck, variables, log_path)
     screen_path = log_path.with_suffix(log_path.suffix + ".screen")
     start = time.perf_counter()
     # stdbuf keeps the error text when LIGGGHTS aborts through MPI with stdout on a file.
@@ -332,12 +330,50 @@ def check_release_point(grains: pd.DataFrame, x0: float, y0: float, radius: floa
         raise LiggghtsError(f"intruder released at y0 = {y0} m does not fit below the box top {box_y} m")
 
 
+def drop_variables(config: dict, density_kg_m3: float, restart: Path, bed_meta: dict,
+                   release_point: tuple[float, float], outdir: Path) -> dict[str, object]:
+    """The -var values of the drop deck; its output files go to outdir."""
+    config = drop_stage(config)
+    counts = step_counts(config)
+    dropcfg = config["drop"]
+    x0, y0 = release_point
+    outdir = Path(outdir)
+    return common_variables(config) | {
+        "restart_file": Path(restart).resolve(),
+        "y_sup": repr(bed_meta["y_sup_m"]),
+        "intruder_x0": repr(x0),
+        "intruder_y0": repr(y0),
+        "intruder_diameter": repr(2 * dropcfg["intruder_radius_m"]),
+        "intruder_density": repr(float(density_kg_m3)),
+        "output_steps": counts["output_steps"],
+        "samples_per_block": counts["samples_per_block"],
+        "block_steps": counts["block_steps"],
+        "max_blocks": dropcfg["max_blocks"],
+        "stop_speed": dropcfg["stop_speed_m_s"],
+        "trajectory_file": outdir / "trajectory.txt",
+        "blocks_file": outdir / "blocks.txt",
+        "snapshot_file": outdir / "snapshots.dump",
+        "snapshot_steps": counts["snapshot_steps"],
+        "final_snapshot_file": outdir / "final.dump",
+    }
+
+
+def deck_command(executable: str, deck: Path, variables: dict[str, object], log_path: Path) -> list[str]:
+    """The LIGGGHTS argument list (no shell) of one deck run."""
+    args = [executable, "-in", str(deck), "-log", str(log_path)]
+    for name, value in variables.items():
+        args += ["-var", name, str(value)]
+    return args
+
+
 def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, bed_meta: dict,
          outputs: dict[str, Path], log_path: Path) -> dict:
     """Drop the intruder of one density; write raw trajectory rows, block speeds, snapshots, stop record.
 
-    outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final.
+    outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final. Runs with the drops' time
+    step (simulation.drop_timestep_s, see steps.drop_stage).
     """
+    config = drop_stage(config)
     dropcfg = config["drop"]
     counts = step_counts(config)
     radius = dropcfg["intruder_radius_m"]
@@ -349,24 +385,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
-        variables = common_variables(config) | {
-            "restart_file": Path(restart).resolve(),
-            "y_sup": repr(bed_meta["y_sup_m"]),
-            "intruder_x0": repr(x0),
-            "intruder_y0": repr(y0),
-            "intruder_diameter": repr(2 * radius),
-            "intruder_density": repr(float(density_kg_m3)),
-            "output_steps": counts["output_steps"],
-            "samples_per_block": counts["samples_per_block"],
-            "block_steps": counts["block_steps"],
-            "max_blocks": dropcfg["max_blocks"],
-            "stop_speed": dropcfg["stop_speed_m_s"],
-            "trajectory_file": tmp / "trajectory.txt",
-            "blocks_file": tmp / "blocks.txt",
-            "snapshot_file": tmp / "snapshots.dump",
-            "snapshot_steps": counts["snapshot_steps"],
-            "final_snapshot_file": tmp / "final.dump",
-        }
+        variables = drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp)
         result = run_deck(config["liggghts"]["executable"], DECKS_DIR / "in.drop", variables,
                           Path(log_path).resolve(), tmp)
         intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
@@ -395,6 +414,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             "intruder_y0_m": y0,
             "steps": blocks * counts["block_steps"],
             "physical_time_s": blocks * counts["block_steps"] * config["simulation"]["timestep_s"],
+            "timestep_s": config["simulation"]["timestep_s"],
             "wall_time_s": result.wall_time_s,
             "liggghts_version": dumps.liggghts_version(result.log_text),
         } | _timestep_fractions(result.log_text)

@@ -442,6 +442,8 @@ def build_macros(data: ReportData) -> Macros:
     m.add("IntruderYZeroMm", fmt_mm(float(np.mean(y0)), 3))
     m.add("IntruderGapMm", fmt_mm(float(np.mean(y0)) - dcfg["intruder_radius_m"]
                                   - bed["y_sup_m"], 3))
+    drop_dt = {round(s["physical_time_s"] / s["steps"], 15) for s in stops}
+    m.add("DropTimestepS", fmt_sci(drop_dt.pop()) if len(drop_dt) == 1 else "mixed")
     wall = np.array([s["wall_time_s"] for s in stops])
     m.add("CampaignWallTimeH", tex_number(float(wall.sum()) / 3600.0, 1))
     m.add("DropWallTimeMeanS", tex_number(float(wall.mean()), 0))

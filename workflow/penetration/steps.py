@@ -5,6 +5,7 @@ rules must not make Snakemake rerun the drops.
 """
 from __future__ import annotations
 
+import copy
 import math
 
 
@@ -22,6 +23,18 @@ def steps_of(duration_s: float, timestep_s: float, key: str) -> int:
             f"(simulation.timestep_s = {timestep_s} s)"
         )
     return whole
+
+
+def drop_stage(config: dict) -> dict:
+    """The config as the drop stage sees it: simulation.timestep_s is the drops' time step
+    (simulation.drop_timestep_s, or the settle's when that is null). The settle and the drops may
+    use different steps: the bed is settled once, the drops are what costs."""
+    drop_dt = config["simulation"].get("drop_timestep_s")
+    if drop_dt is None:
+        return config
+    config = copy.deepcopy(config)
+    config["simulation"]["timestep_s"] = drop_dt
+    return config
 
 
 def step_counts(config: dict) -> dict[str, int]:

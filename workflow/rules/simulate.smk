@@ -26,7 +26,8 @@ rule settle_bed:
         grains=f"{RESULTS}/bed/grains.csv",
         meta=f"{RESULTS}/bed/bed.json",
     params:
-        settings=config_sections(*SIMULATION_SECTIONS),
+        # The drops' time step does not change the bed.
+        settings=config_sections(*SIMULATION_SECTIONS, omit=["simulation.drop_timestep_s"]),
     log:
         liggghts=f"{RESULTS}/logs/settle.log",
         runner=f"{RESULTS}/logs/settle.runner.log",
@@ -84,7 +85,7 @@ rule campaign_costs:
         table=f"{RESULTS}/benchmarks/drop_costs.csv",
         summary=f"{RESULTS}/benchmarks/campaign_costs.json",
     params:
-        timestep_s=config["simulation"]["timestep_s"],
+        timestep_s=config["simulation"]["drop_timestep_s"] or config["simulation"]["timestep_s"],
     log:
         f"{RESULTS}/logs/campaign_costs.log",
     script:

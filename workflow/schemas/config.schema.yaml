@@ -58,7 +58,8 @@ properties:
     additionalProperties: false
     required: [timestep_s, gravity_m_s2, output_interval_s]
     properties:
-      timestep_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
+      timestep_s: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4, description: "time step of the settle (and of the drops if drop_timestep_s is null)"}
+      drop_timestep_s: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1.0e-4, default: null, description: "time step of the drops; null = timestep_s; see results/ensembles/timestep for the convergence study"}
       gravity_m_s2: {type: number, exclusiveMinimum: 0, description: "gravitational acceleration, along -y"}
       output_interval_s: {type: number, exclusiveMinimum: 0, maximum: 5.0e-4, description: "one trajectory row per interval (at most 0.5 ms)"}
       neighbor_skin_m: {type: number, exclusiveMinimum: 0, default: 5.0e-4}
