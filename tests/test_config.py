@@ -51,6 +51,8 @@ def test_default_and_reduced_configs_are_valid():
     ("drop.block_time_s", 0.0500005, "drop.block_time_s"),  # not a whole number of steps
     ("simulation.drop_timestep_s", 3e-7, "simulation.output_interval_s"),  # 5e-4 / 3e-7 steps
     ("simulation.drop_timestep_s", -2e-6, "simulation.drop_timestep_s"),
+    ("simulation.drop_timestep_s", 2.5e-6, "simulation.drop_timestep_s"),  # 20.5 % of the Rayleigh time
+    ("simulation.timestep_s", 5e-6, "simulation.timestep_s"),
     ("material.youngs_modulus_Pa", 5e9, "material.youngs_modulus_Pa"),
     ("bed.seed", 17, "bed.seed"),
     ("drop.placement", "above", "drop.placement"),
@@ -100,3 +102,9 @@ def test_drops_may_run_with_their_own_time_step():
     assert step_counts(config)["settle_check_steps"] == 10000  # the settle keeps its own step
     default = validate(with_value("simulation.drop_timestep_s", None))
     assert drop_stage(default)["simulation"]["timestep_s"] == default["simulation"]["timestep_s"]
+
+
+def test_rayleigh_time_is_the_one_liggghts_reports():
+    from penetration.config import rayleigh_time_s
+    # fix check/timestep/gran printed dt / t_Rayleigh = 0.08204857 at dt = 1e-6 s for the default bed
+    assert 1e-6 / rayleigh_time_s(load_config("config.yaml")) == pytest.approx(0.08204857, rel=1e-4)

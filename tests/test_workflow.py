@@ -166,9 +166,7 @@ def test_a_serial_rerun_of_a_drop_is_bit_identical(reduced_run, tmp_path):
     workdir, config = reduced_run
     out = results(workdir, config)
     key = pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key.iloc[0]
-    names = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
-             "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
-    outputs = {k: tmp_path / n for k, n in names.items()}
+    outputs = liggghts.drop_outputs(tmp_path)
     liggghts.drop(config, float(key), out / "bed" / "bed.restart", out / "bed" / "grains.csv",
                   json.loads((out / "bed" / "bed.json").read_text()), outputs, tmp_path / "drop.log")
     for name in ("trajectory.txt", "blocks.txt", "snapshot_final.csv"):

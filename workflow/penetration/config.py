@@ -74,6 +74,18 @@ def _merge(base: dict, extra: dict) -> None:
             base[key] = value
 
 
+def rayleigh_time_s(config: dict) -> float:
+    """Rayleigh time of the smallest grain, s: pi r sqrt(rho / G) / (0.1631 nu + 0.8766), with
+    G = Y / (2 (1 + nu)); the estimate fix check/timestep/gran prints (LIGGGHTS documentation)."""
+    from .liggghts import size_class_radii  # the radii the settle deck inserts
+
+    bed, mat = config["bed"], config["material"]
+    radius = float(min(size_class_radii(bed)))
+    nu = mat["poisson_ratio"]
+    shear_modulus = mat["youngs_modulus_Pa"] / (2 * (1 + nu))
+    return math.pi * radius * math.sqrt(bed["grain_density_kg_m3"] / shear_modulus) / (0.1631 * nu + 0.8766)
+
+
 def _require(condition: bool, message: str) -> None:
     if not condition:
         raise ConfigError(message)
@@ -101,6 +113,15 @@ def check_consistency(config: dict) -> None:
     if x0 is not None:
         _require(drop["intruder_radius_m"] < x0 < bed["box_x_m"] - drop["intruder_radius_m"],
                  "config key 'drop.intruder_x0_m' must keep the intruder inside the box")
+    limit = sim["timestep_limit_rayleigh_fraction"]
+    for key, dt in (("simulation.timestep_s", sim["timestep_s"]), ("simulation.drop_timestep_s", sim.get("drop_timestep_s"))):
+        if dt is None:
+            continue
+        fraction = dt / rayleigh_time_s(config)
+        _require(fraction <= limit,
+                 f"config key '{key}' = {dt} s is {100 * fraction:.1f} % of the Rayleigh time of the smallest "
+                 f"grain ({rayleigh_time_s(config):.3e} s); 'simulation.timestep_limit_rayleigh_fraction' allows "
+                 f"at most {100 * limit:.0f} % (results/ensembles/timestep holds the convergence study)")
     max_drop_time = drop["max_blocks"] * drop["block_time_s"]
     windows = list(feat["windows_s"]) + [feat["main_window_s"]]
     for key, frac in (("early_subwindow_fraction", feat["early_subwindow_fraction"]),

@@ -24,9 +24,18 @@ from . import liggghts, trajectory
 from .runtime import read_json
 from .steps import drop_stage
 
-OUTPUT_NAMES = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
-                "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
 QUANTITIES = ["penetration_depth_m", *feat.FEATURE_COLUMNS]
+
+
+def parse_assignments(text: str) -> dict[str, float]:
+    """'a=1,b.c=2e-6' -> {'a': 1.0, 'b.c': 2e-06} (command-line settings of the hand-run scripts)."""
+    setting = {}
+    for part in text.split(","):
+        key, sep, value = part.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"setting {part!r} is not key=value")
+        setting[key.strip()] = float(value)
+    return setting
 
 
 def with_overrides(config: dict, overrides: dict[str, object]) -> dict:
@@ -60,7 +69,7 @@ def run_member(config: dict, bed_dir: Path, density_kg_m3: float, x0_offset_m: f
     x0 = config["bed"]["box_x_m"] / 2 + x0_offset_m
     config = with_overrides(config, {"drop.intruder_x0_m": x0})
     name = member_name(density_kg_m3, x0_offset_m)
-    outputs = {k: Path(out_dir) / name / n for k, n in OUTPUT_NAMES.items()}
+    outputs = liggghts.drop_outputs(Path(out_dir) / name)
     if not outputs["stop"].exists():
         liggghts.drop(config, density_kg_m3, bed_dir / "bed.restart", bed_dir / "grains.csv", meta, outputs,
                       Path(out_dir) / "logs" / f"{name}.log")

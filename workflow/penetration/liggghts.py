@@ -96,6 +96,8 @@ def common_variables(config: dict) -> dict[str, object]:
         "timestep": sim["timestep_s"],
         "gravity": sim["gravity_m_s2"],
         "check_steps": step_counts(config)["check_steps"],
+        "rayleigh_limit": sim["timestep_limit_rayleigh_fraction"],
+        "hertz_limit": sim["timestep_limit_hertz_fraction"],
     }
 
 
@@ -202,8 +204,10 @@ def _marker(log_text: str, name: str, log_path: Path) -> dict[str, str]:
     return found[-1]
 
 
-def _timestep_fractions(log_text: str) -> dict[str, float]:
-    """Largest dt / Rayleigh time and dt / Hertz time that fix check/timestep/gran reported."""
+def _timestep_fractions(log_text: str, config: dict, log_path: Path) -> dict[str, float]:
+    """Largest dt / Rayleigh time and dt / Hertz time that fix check/timestep/gran reported;
+    LiggghtsError if either exceeded its limit (simulation.timestep_limit_*_fraction), since a
+    result with too large a step must not look valid."""
     rayleigh, hertz = 0.0, 0.0
     for table in dumps.thermo_tables(log_text):
         # thermo prints f_dtcheck[1] and f_dtcheck[2] as two columns both headed "dtcheck[".
@@ -211,6 +215,13 @@ def _timestep_fractions(log_text: str) -> dict[str, float]:
         if first is not None and first + 1 < table.shape[1]:
             rayleigh = max(rayleigh, float(table.iloc[:, first].max()))
             hertz = max(hertz, float(table.iloc[:, first + 1].max()))
+    sim = config["simulation"]
+    for name, value, limit in (("Rayleigh", rayleigh, sim["timestep_limit_rayleigh_fraction"]),
+                               ("Hertz", hertz, sim["timestep_limit_hertz_fraction"])):
+        if value > limit:
+            raise LiggghtsError(f"time step {sim['timestep_s']} s reached {100 * value:.1f} % of the {name} time "
+                                f"(limit {100 * limit:.0f} %, simulation.timestep_limit_{name.lower()}_fraction); "
+                                f"see {log_path}")
     return {"timestep_rayleigh_fraction_max": rayleigh, "timestep_hertz_fraction_max": hertz}
 
 
@@ -284,7 +295,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
         if len(grains) != bed["grain_count"]:
             raise LiggghtsError(f"settled bed has {len(grains)} grains, expected {bed['grain_count']}")
         speeds = np.hypot(frame["vx"], frame["vy"])
-        meta = bed_metadata(grains, bed["box_x_m"]) | _timestep_fractions(result.log_text) | {
+        meta = bed_metadata(grains, bed["box_x_m"]) | _timestep_fractions(result.log_text, config, log_path) | {
             "kinetic_energy_J": float(stages[-1]["ke"]),
             "kinetic_energy_paper_stage_J": float(stages[0]["ke"]),
             "steps_to_paper_criterion": int(stages[0]["step"]),
@@ -328,6 +339,16 @@ def check_release_point(grains: pd.DataFrame, x0: float, y0: float, radius: floa
             f"by {-gaps.iloc[worst]:.3e} m; raise drop.gap_m or use placement: gap")
     if y0 + radius > box_y:
         raise LiggghtsError(f"intruder released at y0 = {y0} m does not fit below the box top {box_y} m")
+
+
+# File names of a drop's outputs, by the keys drop() takes (the drop rule names the same files).
+DROP_OUTPUT_NAMES = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
+                     "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
+
+
+def drop_outputs(folder: Path) -> dict[str, Path]:
+    """The output paths of a drop written into `folder` (for runs outside Snakemake)."""
+    return {key: Path(folder) / name for key, name in DROP_OUTPUT_NAMES.items()}
 
 
 def drop_variables(config: dict, density_kg_m3: float, restart: Path, bed_meta: dict,
@@ -417,7 +438,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             "timestep_s": config["simulation"]["timestep_s"],
             "wall_time_s": result.wall_time_s,
             "liggghts_version": dumps.liggghts_version(result.log_text),
-        } | _timestep_fractions(result.log_text)
+        } | _timestep_fractions(result.log_text, config, log_path)
         for key, frame in (("snapshot_mid", frames[counts["snapshot_steps"]]), ("snapshot_final", final_frame)):
             with atomic_path(outputs[key]) as out:
                 dumps.snapshot_table(frame).to_csv(out, index=False, float_format="%.9g")

@@ -647,3 +647,40 @@ def drop_costs_figure(costs: pd.DataFrame) -> Figure:
     by_time.scatter([], [], s=14, facecolors="none", edgecolors="0.4", label="CPU time")
     by_time.legend(loc="upper left")
     return fig
+
+
+# ------------------------------------------------------------- replicate ensembles (by hand)
+
+def ensemble_figure(members: pd.DataFrame, quantities: dict[str, Quantity], reference: str) -> Figure:
+    """Replicate drops against the reference ensemble: for the label and the six features, every
+    member (dots) and each ensemble's mean +- standard error (bars), as the deviation from the
+    reference ensemble's mean at the same density; densities equally spaced on x."""
+    names = [LABEL_COLUMN, *FEATURE_COLUMNS]
+    all_quantities = {LABEL_COLUMN: LABEL_QUANTITY, **quantities}
+    densities = sorted(members[DENSITY_COLUMN].unique())
+    position = {rho: index for index, rho in enumerate(densities)}
+    settings = [reference, *sorted(set(members["setting"]) - {reference})]
+    offsets = np.linspace(-0.25, 0.25, len(settings)) if len(settings) > 1 else [0.0]
+    fig = new_figure(FULL_WIDTH_IN, 5.2)
+    axes = fig.subplots(2, 4).ravel()
+    for name, ax in zip(names, axes):
+        centre = members[members["setting"] == reference].groupby(DENSITY_COLUMN)[name].mean()
+        for colour_index, (setting, shift) in enumerate(zip(settings, offsets)):
+            rows = members[members["setting"] == setting]
+            deviation = rows[name] - rows[DENSITY_COLUMN].map(centre)
+            x = rows[DENSITY_COLUMN].map(position) + shift
+            colour = plt.get_cmap("tab10")(colour_index)
+            ax.scatter(x, deviation, s=7, color=colour, alpha=0.5, linewidths=0)
+            grouped = deviation.groupby(rows[DENSITY_COLUMN])
+            mean, se = grouped.mean(), grouped.std(ddof=1) / np.sqrt(grouped.count())
+            ax.errorbar([position[r] + shift for r in mean.index], mean, yerr=se, fmt="o", markersize=3.5,
+                        color=colour, capsize=2, linewidth=1, label=setting)
+        ax.axhline(0.0, color="0.6", linewidth=0.6)
+        set_axis_scale(ax.yaxis, all_quantities[name].scale)
+        ax.set_title(f"$\\Delta {all_quantities[name].symbol}$ ({all_quantities[name].unit})")
+        ax.set_xticks(range(len(densities)), [f"{rho:g}" for rho in densities])
+        ax.set_xlabel(DENSITY_QUANTITY.label)
+    axes[-1].axis("off")
+    handles, labels = axes[0].get_legend_handles_labels()
+    axes[-1].legend(handles, labels, loc="center", title="mean $\\pm$ s.e.; $\\Delta$: from the\nmean of " + reference)
+    return fig

@@ -16,8 +16,6 @@ from . import liggghts
 from .runtime import read_json
 
 COMPARED_FILES = ("trajectory.txt", "blocks.txt", "snapshot_050ms.csv", "snapshot_final.csv")
-OUTPUT_KEYS = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
-               "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
 # Measured, not simulated: they differ between runs of the same drop.
 UNCOMPARED_STOP_FIELDS = {"wall_time_s"}
 
@@ -51,7 +49,7 @@ def compare_drop(shipped: Path, rerun: Path) -> list[dict]:
 def rerun_drop(config: dict, results_dir: Path, key: str, workdir: Path) -> Path:
     """Rerun the drop of density key `key` on the shipped bed into workdir/rho_<key>/."""
     bed = Path(results_dir) / "bed"
-    outputs = {k: Path(workdir) / f"rho_{key}" / name for k, name in OUTPUT_KEYS.items()}
+    outputs = liggghts.drop_outputs(Path(workdir) / f"rho_{key}")
     liggghts.drop(config, float(key), bed / "bed.restart", bed / "grains.csv", read_json(bed / "bed.json"),
                   outputs, Path(workdir) / "logs" / f"rho_{key}.log")
     return outputs["stop"].parent

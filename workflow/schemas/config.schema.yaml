@@ -63,6 +63,8 @@ properties:
       gravity_m_s2: {type: number, exclusiveMinimum: 0, description: "gravitational acceleration, along -y"}
       output_interval_s: {type: number, exclusiveMinimum: 0, maximum: 5.0e-4, description: "one trajectory row per interval (at most 0.5 ms)"}
       neighbor_skin_m: {type: number, exclusiveMinimum: 0, default: 5.0e-4}
+      timestep_limit_rayleigh_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "largest dt / Rayleigh time of the smallest grain; checked before any job and warned by fix check/timestep/gran"}
+      timestep_limit_hertz_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "dt / Hertz time above which fix check/timestep/gran warns"}
       timestep_check_interval_s: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: interval of fix check/timestep/gran and thermo output}
   drop:
     type: object

@@ -24,20 +24,10 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from penetration import features, liggghts, trajectory  # noqa: E402
+from penetration import ensemble, features, liggghts, trajectory  # noqa: E402
 from penetration.config import load_config  # noqa: E402
 from penetration.runtime import atomic_path  # noqa: E402
 
-OUTPUT_NAMES = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
-                "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
-
-
-def parse_setting(text: str) -> dict[str, float]:
-    setting = {}
-    for part in text.split(","):
-        key, _, value = part.partition("=")
-        setting[key.strip()] = float(value)
-    return setting
 
 
 def setting_name(setting: dict[str, float]) -> str:
@@ -45,7 +35,7 @@ def setting_name(setting: dict[str, float]) -> str:
 
 
 def run_drop(config, density, bed_dir, meta, out_dir):
-    outputs = {k: out_dir / f"rho_{density:.3f}" / n for k, n in OUTPUT_NAMES.items()}
+    outputs = liggghts.drop_outputs(out_dir / f"rho_{density:.3f}")
     if not outputs["stop"].exists():
         liggghts.drop(config, density, bed_dir / "bed.restart", bed_dir / "grains.csv", meta, outputs,
                       out_dir / "logs" / f"rho_{density:.3f}.log")
@@ -87,7 +77,7 @@ def calibrate(config: dict, setting: dict, densities: list[float], out: Path, jo
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description="calibrate material constants against the paper")
     parser.add_argument("--configfile", default="config.yaml")
-    parser.add_argument("--set", dest="settings", action="append", required=True, type=parse_setting)
+    parser.add_argument("--set", dest="settings", action="append", required=True, type=ensemble.parse_assignments)
     parser.add_argument("--densities", nargs="+", type=float, default=[10.0, 27.5, 45.0])
     parser.add_argument("--out", type=Path, default=Path("results/calibration"))
     parser.add_argument("--jobs", type=int, default=2)

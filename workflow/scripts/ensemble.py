@@ -5,6 +5,7 @@ density, one drop per release-point offset, then writes
   <out>/members.csv     one row per drop: label, six features at the main window, wall time
   <out>/statistics.csv  per setting and density: n, mean, sd, standard error of every quantity
   <out>/comparison.csv  every setting against the first one (the reference)
+  <out>/ensembles.png   every member and the ensemble means, per quantity and density
 Not part of `make` (it costs ~2 core-minutes per member at dt = 1e-6); run by hand:
 
     .venv/bin/python workflow/scripts/ensemble.py --out results/ensembles/timestep \
@@ -25,24 +26,16 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from penetration import ensemble  # noqa: E402
+from penetration import ensemble, plotting  # noqa: E402
 from penetration.config import load_config  # noqa: E402
 from penetration.runtime import atomic_path  # noqa: E402
-
-
-def parse_setting(text: str) -> dict[str, float]:
-    setting = {}
-    for part in text.split(","):
-        key, _, value = part.partition("=")
-        setting[key.strip()] = float(value)
-    return setting
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description="replicate drops with the release point shifted")
     parser.add_argument("--configfile", default="config.yaml")
     parser.add_argument("--bed", type=Path, default=Path("results/bed"))
-    parser.add_argument("--set", dest="settings", action="append", type=parse_setting,
+    parser.add_argument("--set", dest="settings", action="append", type=ensemble.parse_assignments,
                         help="dotted overrides of one setting; the first is the reference")
     parser.add_argument("--densities", nargs="+", type=float, required=True)
     parser.add_argument("--offsets-um", nargs="+", type=float, required=True)
@@ -76,6 +69,11 @@ def main(argv=None) -> None:
     for name, table in tables.items():
         with atomic_path(args.out / name) as tmp:
             table.to_csv(tmp, index=False, float_format="%.8g")
+    fcfg = config["features"]
+    quantities = plotting.feature_quantities(fcfg["main_window_s"], fcfg["early_subwindow_fraction"],
+                                             fcfg["late_subwindow_fraction"])
+    plotting.save_figure(plotting.ensemble_figure(members, quantities, reference), args.out / "ensembles.pdf",
+                         args.out / "ensembles.png")
     if "comparison.csv" in tables:
         comparison = tables["comparison.csv"]
         print(comparison.to_string(index=False))
