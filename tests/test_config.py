@@ -108,3 +108,17 @@ def test_rayleigh_time_is_the_one_liggghts_reports():
     from penetration.config import rayleigh_time_s
     # fix check/timestep/gran printed dt / t_Rayleigh = 0.08204857 at dt = 1e-6 s for the default bed
     assert 1e-6 / rayleigh_time_s(load_config("config.yaml")) == pytest.approx(0.08204857, rel=1e-4)
+
+
+def test_a_run_whose_time_step_exceeded_its_limit_fails(tmp_path):
+    """fix check/timestep/gran only warns; the runner turns an exceeded limit into an error."""
+    from penetration import liggghts
+    config = load_config("config.yaml")
+    log = ("    Step    Atoms             ke           vmax       dtcheck[       dtcheck[ \n"
+           "       0     2700              0              0     0.08204857    0.012 \n"
+           "   10000     2700           1e-3            0.2     0.08204857    {hertz} \n"
+           "Loop time of 4.2 on 1 procs for 10000 steps with 2700 atoms\n")
+    fractions = liggghts._timestep_fractions(log.format(hertz=0.05), config, tmp_path / "x.log")
+    assert fractions == {"timestep_rayleigh_fraction_max": 0.08204857, "timestep_hertz_fraction_max": 0.05}
+    with pytest.raises(liggghts.LiggghtsError, match=r"25\.0 % of the Hertz time .*timestep_limit_hertz_fraction"):
+        liggghts._timestep_fractions(log.format(hertz=0.25), config, tmp_path / "x.log")

@@ -6,7 +6,7 @@ penetration next to the paper's (contact 26.16 +- 0.43 ms; d_pen ~10 mm at rho 1
 rho 45). Not part of `make`: run it by hand, it costs ~5 min per setting on 2 cores.
 
     .venv/bin/python workflow/scripts/calibrate.py --set friction=0.3 --set friction=0.5 \
-        --densities 10 27.5 45 [--configfile config.yaml] [--out results/calibration]
+        --densities 10 27.5 45 [--drop-timestep-s 2e-6] [--configfile config.yaml] [--out results/calibration]
 
 Each --set is one setting, comma-separated material keys (friction, restitution,
 youngs_modulus_Pa, characteristic_velocity_m_s, poisson_ratio). Rows are appended to
@@ -42,12 +42,16 @@ def run_drop(config, density, bed_dir, meta, out_dir):
     return outputs
 
 
-def calibrate(config: dict, setting: dict, densities: list[float], out: Path, jobs: int) -> list[dict]:
+def calibrate(config: dict, setting: dict, densities: list[float], out: Path, jobs: int,
+              drop_timestep_s: float | None = None) -> list[dict]:
     config = json.loads(json.dumps(config))
     config["material"].update(setting)
     name = setting_name(setting)
     work = out / name
     bed_dir = work / "bed"
+    if drop_timestep_s is not None:  # the bed is settled with the settle's step either way
+        config["simulation"]["drop_timestep_s"] = drop_timestep_s
+        work = work / f"drop_dt_{drop_timestep_s:g}"
     if not (bed_dir / "bed.json").exists():
         liggghts.settle(config, bed_dir / "bed.restart", bed_dir / "grains.csv", bed_dir / "bed.json",
                         work / "logs" / "settle.log")
@@ -70,6 +74,8 @@ def calibrate(config: dict, setting: dict, densities: list[float], out: Path, jo
                 traj, config["features"]["free_fall_tolerance_m"], g),
             "stop_reason": stop["stop_reason"], "blocks_run": stop["blocks_run"],
             "y_sup_m": meta["y_sup_m"], "grain_count": meta["grain_count"],
+            "packing_fraction": meta["packing_fraction"],
+            "drop_timestep_s": stop["physical_time_s"] / stop["steps"],
         })
     return rows
 
@@ -81,16 +87,18 @@ def main(argv=None) -> None:
     parser.add_argument("--densities", nargs="+", type=float, default=[10.0, 27.5, 45.0])
     parser.add_argument("--out", type=Path, default=Path("results/calibration"))
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--drop-timestep-s", type=float, default=None,
+                        help="time step of the drops (default: the config's); the settle keeps its own")
     args = parser.parse_args(argv)
     config = load_config(args.configfile)
     table_path = args.out / "calibration.csv"
     rows = []
     for setting in args.settings:
-        rows += calibrate(config, setting, args.densities, args.out, args.jobs)
+        rows += calibrate(config, setting, args.densities, args.out, args.jobs, args.drop_timestep_s)
     table = pd.DataFrame(rows)
     if table_path.exists():
         old = pd.read_csv(table_path)
-        table = pd.concat([old, table]).drop_duplicates(["setting", "density_kg_m3"], keep="last")
+        table = pd.concat([old, table]).drop_duplicates(["setting", "density_kg_m3", "drop_timestep_s"], keep="last")
     with atomic_path(table_path) as tmp:
         table.to_csv(tmp, index=False, float_format="%.6g")
     print(table.to_string(index=False))
