@@ -164,6 +164,22 @@ def _wait_reporting_progress(process: subprocess.Popen, log_path: Path, start: f
             return returncode
 
 
+def _snapshot_decks(deck: Path, variables: dict[str, object], workdir: Path) -> tuple[Path, dict[str, object]]:
+    """Copy the deck and the deck files it includes into the run's folder and point LIGGGHTS there.
+
+    LIGGGHTS reads its input line by line while it runs: a deck edited during a campaign (a
+    `git checkout`, say) would otherwise be read from the old offset in the new file, and fail
+    or, worse, run a mixture of both versions.
+    """
+    workdir = Path(workdir)
+    copies = {}
+    for path in [Path(deck), *(v for v in variables.values() if isinstance(v, Path) and v.parent == DECKS_DIR)]:
+        if path not in copies:
+            copies[path] = workdir / f"deck.{path.name}"
+            shutil.copyfile(path, copies[path])
+    return copies[Path(deck)], {k: copies.get(v, v) if isinstance(v, Path) else v for k, v in variables.items()}
+
+
 def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path: Path,
              workdir: Path) -> RunResult:
     """Run one deck serially; raise LiggghtsError with LIGGGHTS's last ERROR line on failure.
@@ -172,6 +188,7 @@ def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path
     """
     if shutil.which(executable) is None:
         raise LiggghtsError(f"LIGGGHTS executable {executable!r} not found (install Debian's 'liggghts')")
+    deck, variables = _snapshot_decks(deck, variables, workdir)
     args = deck_command(executable, deck, variables, log_path)
     screen_path = log_path.with_suffix(log_path.suffix + ".screen")
     start = time.perf_counter()
