@@ -54,6 +54,7 @@ def test_default_and_reduced_configs_are_valid():
     ("simulation.drop_timestep_s", 2.5e-6, "simulation.drop_timestep_s"),  # 20.5 % of the Rayleigh time
     ("simulation.timestep_s", 5e-6, "simulation.timestep_s"),
     ("material.youngs_modulus_Pa", 5e9, "material.youngs_modulus_Pa"),
+    ("material.youngs_modulus_Pa", 1e6, "material.youngs_modulus_Pa"),  # LIGGGHTS: >= 5e6 in SI
     ("bed.seed", 17, "bed.seed"),
     ("drop.placement", "above", "drop.placement"),
     ("material.friction", DELETE, "material"),  # missing key

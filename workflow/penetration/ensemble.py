@@ -76,6 +76,17 @@ def run_member(config: dict, bed_dir: Path, density_kg_m3: float, x0_offset_m: f
     return summary_row(config, meta, outputs["trajectory"], read_json(outputs["stop"]), x0_offset_m)
 
 
+def member_rows(config: dict, bed_dir: Path, setting_dir: Path, overrides: dict[str, object]) -> list[dict]:
+    """Summary rows of every finished member under setting_dir (also those of earlier runs)."""
+    meta = read_json(Path(bed_dir) / "bed.json")
+    config = with_overrides(config, overrides)
+    rows = []
+    for stop in sorted(Path(setting_dir).glob("rho_*_dx0_*um/stop.json")):
+        offset_m = float(stop.parent.name.split("_dx0_")[1][:-2]) * 1e-6
+        rows.append(summary_row(config, meta, stop.parent / "trajectory.txt", read_json(stop), offset_m))
+    return rows
+
+
 def summary_row(config: dict, bed_meta: dict, trajectory_path: Path, stop: dict, x0_offset_m: float) -> dict:
     config = drop_stage(config)
     traj = trajectory.read_raw(trajectory_path, config["simulation"]["output_interval_s"])

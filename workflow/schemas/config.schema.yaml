@@ -48,7 +48,7 @@ properties:
     additionalProperties: false
     required: [youngs_modulus_Pa, poisson_ratio, restitution, friction, characteristic_velocity_m_s]
     properties:
-      youngs_modulus_Pa: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, description: "LIGGGHTS refuses > 1e+9 Pa in SI without hard_particles"}
+      youngs_modulus_Pa: {type: number, minimum: 5.0e+6, maximum: 1.0e+9, description: "LIGGGHTS refuses < 5e+6 Pa (without soft_particles) and > 1e+9 Pa (without hard_particles) in SI units"}
       poisson_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
       restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
       friction: {type: number, minimum: 0}

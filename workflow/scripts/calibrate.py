@@ -25,13 +25,23 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration import ensemble, features, liggghts, trajectory  # noqa: E402
-from penetration.config import load_config  # noqa: E402
+from penetration.config import check_consistency, load_config, validate  # noqa: E402
 from penetration.runtime import atomic_path  # noqa: E402
 
 
 
 def setting_name(setting: dict[str, float]) -> str:
     return "_".join(f"{k}-{v:g}" for k, v in sorted(setting.items()))
+
+
+def calibrated_config(config: dict, setting: dict[str, float]) -> dict:
+    """config with the material constants of `setting`; ConfigError (naming the key) for a value
+    LIGGGHTS would refuse or the config rules do not allow."""
+    config = json.loads(json.dumps(config))
+    config["material"].update(setting)
+    config = validate(config)
+    check_consistency(config)
+    return config
 
 
 def run_drop(config, density, bed_dir, meta, out_dir):
@@ -44,8 +54,7 @@ def run_drop(config, density, bed_dir, meta, out_dir):
 
 def calibrate(config: dict, setting: dict, densities: list[float], out: Path, jobs: int,
               drop_timestep_s: float | None = None) -> list[dict]:
-    config = json.loads(json.dumps(config))
-    config["material"].update(setting)
+    config = calibrated_config(config, setting)
     name = setting_name(setting)
     work = out / name
     bed_dir = work / "bed"
@@ -91,6 +100,8 @@ def main(argv=None) -> None:
                         help="time step of the drops (default: the config's); the settle keeps its own")
     args = parser.parse_args(argv)
     config = load_config(args.configfile)
+    for setting in args.settings:  # every setting checked before the first run
+        calibrated_config(config, setting)
     table_path = args.out / "calibration.csv"
     rows = []
     for setting in args.settings:

@@ -12,7 +12,8 @@ Not part of `make` (it costs ~2 core-minutes per member at dt = 1e-6); run by ha
         --set simulation.timestep_s=1e-6 --set simulation.timestep_s=2e-6 \
         --densities 10 27.5 45 --offsets-um -1 -0.5 0 0.5 1
 
-Members already on disk are not rerun, so an interrupted run resumes.
+Members already on disk are not rerun, so an interrupted run resumes; the tables hold every
+member on disk, so a later run with more offsets or densities adds to the ensembles.
 """
 from __future__ import annotations
 
@@ -60,7 +61,12 @@ def main(argv=None) -> None:
         return {"setting": name, **row}
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        members = pd.DataFrame(list(pool.map(run, tasks)))
+        list(pool.map(run, tasks))
+    # Every member on disk, so that later runs can add members (more offsets, more densities).
+    members = pd.DataFrame([
+        {"setting": ensemble.setting_name(setting), **row}
+        for setting in settings
+        for row in ensemble.member_rows(config, args.bed, args.out / ensemble.setting_name(setting), setting)])
     reference = ensemble.setting_name(settings[0])
     stats = ensemble.statistics(members)
     tables = {"members.csv": members, "statistics.csv": stats}
