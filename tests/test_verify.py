@@ -4,11 +4,11 @@ import json
 from penetration import verify
 
 
-def _drop(folder, trajectory="step time\n0 0.0\n", wall=90.0, blocks=5):
+def _drop(folder, trajectory="step time\n0 0.0\n", wall=90.0, blocks=5, **extra):
     folder.mkdir(parents=True)
     for name in verify.COMPARED_FILES:
         (folder / name).write_text(trajectory if name == "trajectory.txt" else f"{name}\n")
-    (folder / "stop.json").write_text(json.dumps({"blocks_run": blocks, "wall_time_s": wall}))
+    (folder / "stop.json").write_text(json.dumps({"blocks_run": blocks, "wall_time_s": wall, **extra}))
     return folder
 
 
@@ -33,3 +33,10 @@ def test_pick_is_seeded_and_bounded():
     assert verify.pick(keys, 3, seed=4) == verify.pick(list(reversed(keys)), 3, seed=4)
     assert len(set(verify.pick(keys, 3, seed=4))) == 3
     assert verify.pick(keys, 50, seed=1) == sorted(keys)
+
+
+def test_a_field_added_to_the_stop_record_since_is_reported_not_failed(tmp_path):
+    rows = verify.compare_drop(_drop(tmp_path / "a"), _drop(tmp_path / "b", timestep_s=1e-6))
+    assert all(r["identical"] for r in rows)
+    assert rows[-1]["new_fields"] == ["timestep_s"]
+    assert "not in the shipped record: timestep_s" in verify.format_rows("10.000", rows)[-1]

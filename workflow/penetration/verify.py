@@ -39,10 +39,10 @@ def compare_drop(shipped: Path, rerun: Path) -> list[dict]:
         rows.append({"file": name, "shipped": digest(a), "rerun": digest(b),
                      "identical": a.read_bytes() == b.read_bytes()})
     old, new = read_json(shipped / "stop.json"), read_json(rerun / "stop.json")
-    differing = sorted(k for k in set(old) | set(new)
-                       if k not in UNCOMPARED_STOP_FIELDS and old.get(k) != new.get(k))
-    rows.append({"file": "stop.json", "shipped": "", "rerun": "",
-                 "identical": not differing, "differing_fields": differing})
+    # A field the shipped record lacks was added to the stop record after the campaign ran.
+    differing = sorted(k for k in old if k not in UNCOMPARED_STOP_FIELDS and old[k] != new.get(k))
+    rows.append({"file": "stop.json", "shipped": "", "rerun": "", "identical": not differing,
+                 "differing_fields": differing, "new_fields": sorted(set(new) - set(old))})
     return rows
 
 
@@ -59,7 +59,11 @@ def format_rows(key: str, rows: list[dict]) -> list[str]:
     lines = []
     for row in rows:
         verdict = "identical" if row["identical"] else "DIFFERENT"
-        detail = (f"{row['shipped']} vs {row['rerun']}" if row["shipped"]
-                  else "fields " + (json.dumps(row["differing_fields"]) if row["differing_fields"] else "all equal"))
+        if row["shipped"]:
+            detail = f"{row['shipped']} vs {row['rerun']}"
+        else:
+            detail = "fields " + (json.dumps(row["differing_fields"]) if row["differing_fields"] else "all equal")
+            if row["new_fields"]:
+                detail += f" (not in the shipped record: {', '.join(row['new_fields'])})"
         lines.append(f"rho_{key}  {row['file']:<20} {verdict:<10} {detail}")
     return lines
