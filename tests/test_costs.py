@@ -39,3 +39,14 @@ def test_cost_summary_by_hand():
     assert totals["atom_steps_per_second"] == pytest.approx(5e7 / 228)
     assert totals["serial_total_h"] == pytest.approx(300 / 3600)
     assert list(costs.by_stop_time(table)["drops"]) == [1, 1]
+
+
+def test_loop_rate_sums_the_loop_time_lines():
+    log = ("Loop time of 7.09e-07 on 1 procs for 0 steps with 2700 atoms, finish time Sun Dec 13\n"
+           "  50000     2701    0.098369537\n"
+           "Loop time of 25 on 2 procs for 50000 steps with 2701 atoms, finish time Sun Dec 13\n"
+           "Loop time of 20 on 2 procs for 50000 steps with 2701 atoms, finish time Sun Dec 13\n")
+    rate = costs.loop_rate(log)
+    assert rate["steps"] == 100000 and rate["procs"] == 2
+    assert rate["atom_steps_per_second"] == pytest.approx(100000 * 2701 / (45 + 7.09e-7))
+    assert np.isnan(costs.loop_rate("no loop here")["atom_steps_per_second"])

@@ -9,6 +9,7 @@ Sources, both written by the simulation rules:
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -119,3 +120,20 @@ def costs_tex(costs: pd.DataFrame, totals: dict) -> str:
         "\\bottomrule\n\\end{tabular}}\n",
     ]
     return "".join(out)
+
+
+_LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def loop_rate(log_text: str) -> dict[str, float]:
+    """Totals of the `Loop time` lines of a LIGGGHTS log: seconds, steps, atom-steps, and
+    atom-steps per second of LIGGGHTS's own loop (set-up and output excluded)."""
+    seconds = steps = atom_steps = 0.0
+    procs = 1
+    for loop, n_procs, n_steps, n_atoms in _LOOP_TIME.findall(log_text):
+        seconds += float(loop)
+        steps += int(n_steps)
+        atom_steps += int(n_steps) * int(n_atoms)
+        procs = int(n_procs)
+    return {"loop_time_s": seconds, "steps": steps, "atom_steps": atom_steps, "procs": procs,
+            "atom_steps_per_second": atom_steps / seconds if seconds else math.nan}

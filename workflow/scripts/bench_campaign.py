@@ -5,7 +5,10 @@ the campaign run) and measures anew:
 - overhead: one drop as a Snakemake job of the workflow against the same LIGGGHTS command run
   bare, outside it (atom-steps per second of both, and their ratio; goal <= 1.05);
 - post-processing: dataset, models, figures and report from the shipped drops (scratch copy);
-- the reduced-bed campaign from scratch (what CI runs), with two jobs.
+- the reduced-bed campaign from scratch (what CI runs), with two jobs;
+- scaling: one 50 ms block of a drop (rho 45) on every settled bed given (--beds; default the
+  reduced and the shipped bed) with 1 and, where liggghts.mpi_ranks exists, 2 MPI ranks:
+  LIGGGHTS's loop rate in atom-steps per second, and the projected cost of a drop.
 The report goes to stdout and to --out (a text file to commit, with date and machine).
 
     .venv/bin/python workflow/scripts/bench_campaign.py [--skip overhead postprocess reduced]
@@ -34,7 +37,7 @@ from penetration.config import load_config  # noqa: E402
 from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-PARTS = ("overhead", "postprocess", "reduced")
+PARTS = ("overhead", "postprocess", "reduced", "scaling")
 
 
 def machine() -> str:
@@ -146,6 +149,33 @@ def reduced() -> list[str]:
             f"-j2, what CI runs once): {wall:.0f} s"]
 
 
+def scaling(config_path: Path, beds: list[tuple[Path, Path]], ranks: list[int]) -> list[str]:
+    """One block of a drop per (bed, ranks); beds are (bed folder, config file that made it)."""
+    lines = ["scaling (one 50 ms block of a rho 45 drop; loop rate of LIGGGHTS itself)"]
+    shipped = pd.read_csv(Path(load_config(config_path)["results_dir"]) / "benchmarks" / "drop_costs.csv")
+    mean_simulated_s = float(shipped["physical_time_s"].mean())
+    for bed_dir, bed_config in beds:
+        meta = read_json(bed_dir / "bed.json")
+        for n in ranks:
+            config = load_config(bed_config)
+            config["drop"]["max_blocks"] = 1
+            if n > 1:
+                if "mpi_ranks" not in config["liggghts"]:
+                    lines.append(f"  {meta['grain_count']} grains, {n} ranks: liggghts.mpi_ranks not supported here")
+                    continue
+                config["liggghts"]["mpi_ranks"] = n
+            with tempfile.TemporaryDirectory(prefix="bench-") as work:
+                log = Path(work) / "drop.log"
+                stop = liggghts.drop(config, 45.0, bed_dir / "bed.restart", bed_dir / "grains.csv", meta,
+                                     liggghts.drop_outputs(Path(work) / "out"), log)
+                rate = costs.loop_rate(log.read_text())
+            per_simulated_s = rate["loop_time_s"] / stop["physical_time_s"]
+            lines.append(f"  {meta['grain_count']:>6} grains, {n} rank{'s' if n > 1 else ' '}: "
+                         f"{rate['atom_steps_per_second'] / 1e6:6.2f} M atom-steps/s, {per_simulated_s:6.0f} s per "
+                         f"simulated s, a drop of {mean_simulated_s * 1e3:.0f} ms ~ {per_simulated_s * mean_simulated_s / 60:.1f} min")
+    return lines
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description="benchmark the campaign on this machine")
     parser.add_argument("--configfile", type=Path, default=Path("config.yaml"))
@@ -154,6 +184,9 @@ def main(argv=None) -> None:
     parser.add_argument("--density-key", default=None, help="drop for the overhead run (default: median cost)")
     parser.add_argument("--skip", nargs="*", default=[], choices=PARTS)
     parser.add_argument("--out", type=Path, default=None, help="also write the report here")
+    parser.add_argument("--beds", nargs="*", default=None, metavar="BED_DIR=CONFIG",
+                        help="settled beds for the scaling part (default: the reduced one, if present, and the shipped one)")
+    parser.add_argument("--ranks", nargs="+", type=int, default=[1, 2])
     args = parser.parse_args(argv)
     config = load_config(args.configfile)
     results = Path(config["results_dir"])
@@ -178,6 +211,14 @@ def main(argv=None) -> None:
     part("overhead", lambda: overhead(args.configfile, results, args.density_key))
     part("postprocess", lambda: postprocess(args.configfile, results))
     part("reduced", reduced)
+    if args.beds is None:
+        reduced_config = REPO / "config" / "reduced.yaml"
+        reduced_bed = Path(load_config(reduced_config)["results_dir"]) / "bed"
+        beds = ([(reduced_bed, reduced_config)] if (reduced_bed / "bed.json").exists() else []) + \
+            [(results / "bed", args.configfile)]
+    else:
+        beds = [(Path(b), Path(c)) for b, _, c in (item.partition("=") for item in args.beds)]
+    part("scaling", lambda: scaling(args.configfile, beds, args.ranks))
     lines.append(f"  load average at end: {os.getloadavg()[0]:.2f}")
     print(lines[-1])
     if args.out:
