@@ -637,7 +637,8 @@ def drop_costs_figure(costs: pd.DataFrame) -> Figure:
                  label=f"{per_second:.0f} s of wall time per simulated s")
     by_density.set_xlabel(DENSITY_QUANTITY.label)
     by_density.set_ylabel("drop job wall time (s)")
-    by_density.legend(title="stop time (drops)", loc="upper left", fontsize=7, title_fontsize=7)
+    by_density.legend(title="stop time (drops)", loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3,
+                      fontsize=7, title_fontsize=7, columnspacing=0.8, handletextpad=0.2)
     set_axis_scale(by_time.xaxis, MS_PER_S)
     by_time.set_xlabel("simulated time (ms)")
     by_time.set_ylabel("drop job time (s)")
