@@ -19,6 +19,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/features.smk"
 include: "workflow/rules/models.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/beyond.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -28,3 +29,4 @@ rule all:
         report=REPORT_PDF,
         figures=FIGURE_FILES,
         sweep=f"{RESULTS}/models/sweep.csv",
+        beyond=BEYOND_FIGURE_FILES,

@@ -81,3 +81,35 @@ models:
 figures:
   dpi: 150
   schematic_density: max
+
+# Beyond the paper (issue 9): a physics baseline, extrapolation, uncertainty and the noise
+# floor of the chaotic drops (workflow/rules/beyond.smk). Nothing here changes the campaign,
+# its train/test split or the paper-reproduction models above.
+beyond:
+  kd:
+    # Katsuragi-Durian bed constant ell = k/c (m/s^2): log-spaced grid searched on the
+    # training drops' full trajectories.
+    ell_grid_m_s2: {min: 2.0, max: 40.0, count: 25}
+    profile_step_s: 1.0e-3
+    integration_step_s: 5.0e-4
+    max_time_s: 2.0
+    deceleration_features: [ay_early_m_s2, ay_late_m_s2]
+  extrapolation:
+    # Train on the campaign drops below this density, test on those at or above it.
+    train_below_kg_m3: 30.0
+    # Extra drops outside the campaign's range, used only as an extrapolation test set (never
+    # in the campaign table, its split or the models of the paper reproduction).
+    densities_kg_m3: [50.0, 55.0, 60.0]
+  uncertainty:
+    seed: 20260109
+    confidence: 0.95
+    bootstrap_resamples: 1000
+    kfold_repeats: 10
+    kfold_splits: 5
+    learning_curve_sizes: [20, 30, 40, 50, 60, 70, 80]
+    # Learning-curve splits: the first repeats of the repeated K-fold (x kfold_splits folds).
+    learning_curve_repeats: 2
+  noise_floor:
+    # Replicate drops (workflow/scripts/ensemble.py), relative to results_dir; null: none.
+    members_csv: ensembles/timestep/members.csv
+    reference_setting: timestep_s-1e-06

@@ -57,6 +57,9 @@ rule report:
         generated=list(rules.tex_inputs.output),
         costs=rules.tex_costs.output.tex,
         figures=FIGURE_PDFS,
+        # "Beyond the paper" (beyond.smk, included before this file).
+        beyond_generated=BEYOND_TEX,
+        beyond_figures=BEYOND_FIGURE_PDFS,
     output:
         pdf=REPORT_PDF,
     params:

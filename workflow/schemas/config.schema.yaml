@@ -150,3 +150,67 @@ properties:
     properties:
       dpi: {type: integer, minimum: 50, maximum: 600, default: 150}
       schematic_density: {type: [string, number], default: max, description: "density of the drop drawn in the schematic: 'max' or a value in kg/m^3"}
+  beyond:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: studies beyond the paper (issue 9); none of it changes the campaign or its models
+    properties:
+      kd:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          ell_grid_m_s2:
+            type: object
+            additionalProperties: false
+            default: {min: 2.0, max: 40.0, count: 25}
+            required: [min, max, count]
+            properties:
+              min: {type: number, exclusiveMinimum: 0}
+              max: {type: number, exclusiveMinimum: 0}
+              count: {type: integer, minimum: 1}
+            description: log-spaced grid of the Katsuragi-Durian bed constant ell = k/c (m/s^2)
+          profile_step_s: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: RK4 step of the per-drop trajectory fits}
+          integration_step_s: {type: number, exclusiveMinimum: 0, default: 5.0e-4, description: RK4 step of the predictions}
+          max_time_s: {type: number, exclusiveMinimum: 0, default: 2.0, description: a predicted intruder still moving after this is reported as not stopped}
+          deceleration_features:
+            type: array
+            minItems: 1
+            default: [ay_early_m_s2, ay_late_m_s2]
+            items: {enum: [ay_early_m_s2, ay_late_m_s2]}
+            description: sub-window slopes the per-drop drag is inferred from (the training error picks one)
+      extrapolation:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          train_below_kg_m3: {type: number, exclusiveMinimum: 0, default: 30.0}
+          densities_kg_m3:
+            type: array
+            default: []
+            items: {type: number, exclusiveMinimum: 0}
+            description: extra drops outside the campaign, an extrapolation test set only
+      uncertainty:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          seed: {type: integer, minimum: 0, default: 20260109}
+          confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+          bootstrap_resamples: {type: integer, minimum: 10, default: 1000}
+          kfold_repeats: {type: integer, minimum: 1, default: 10}
+          kfold_splits: {type: integer, minimum: 2, default: 5}
+          learning_curve_sizes:
+            type: array
+            minItems: 1
+            default: [20, 30, 40, 50, 60, 70, 80]
+            items: {type: integer, minimum: 2}
+          learning_curve_repeats: {type: integer, minimum: 1, default: 2}
+      noise_floor:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          members_csv: {type: [string, "null"], default: ensembles/timestep/members.csv, description: "replicate drops (ensemble.py members.csv) relative to results_dir; null: no noise floor"}
+          reference_setting: {type: string, default: timestep_s-1e-06, description: the ensemble setting used (column 'setting')}

@@ -1,0 +1,322 @@
+# Beyond the paper (issue 9): Katsuragi-Durian physics baseline, extrapolation in density,
+# uncertainty of every score, and the noise floor of the chaotic drops; their figures and the
+# generated TeX of the report's "Beyond the paper" section.
+#
+# Nothing here feeds back into the paper reproduction: the campaign table, its train/test
+# split and the models of models.smk are inputs only. The extra drops of
+# beyond.extrapolation.densities_kg_m3 are run by the ordinary `drop` rule (any density key is
+# a valid target) but are not in the campaign table, so they never enter dataset/ or models/.
+# Uses RESULTS, DENSITY_KEYS, MAIN_WINDOW_MS, package_files(), config_sections() (common.smk),
+# FIGURES, FIGURE_LOGS, FIGURE_DPI (figures.smk), rules.drop / rules.parse_trajectory.
+import os
+
+from penetration.campaign import density_key
+
+BEYOND = f"{RESULTS}/beyond"
+BEYOND_LOGS = f"{RESULTS}/logs/beyond"
+BEYOND_CFG = config["beyond"]
+MAIN_MODELS_DIR = f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms"
+EXTRA_KEYS = [density_key(float(rho)) for rho in BEYOND_CFG["extrapolation"]["densities_kg_m3"]]
+_overlap = sorted(set(EXTRA_KEYS) & set(DENSITY_KEYS))
+if _overlap:
+    raise ValueError(f"config key 'beyond.extrapolation.densities_kg_m3': {_overlap} are "
+                     "already campaign drops")
+CAMPAIGN_TRAJECTORIES = expand(rules.parse_trajectory.output.trajectory,
+                               density_key=DENSITY_KEYS)
+BEYOND_FIGURE_NAMES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor"]
+BEYOND_FIGURE_FILES = [f"{FIGURES}/{name}.{ext}" for name in BEYOND_FIGURE_NAMES
+                       for ext in ("pdf", "png")]
+BEYOND_FIGURE_PDFS = [f"{FIGURES}/{name}.pdf" for name in BEYOND_FIGURE_NAMES]
+BEYOND_TEX_NAMES = ["beyond_numbers", "beyond_table_models", "beyond_table_extrapolation",
+                    "beyond_conclusion"]
+BEYOND_TEX = [f"{RESULTS}/report/generated/{name}.tex" for name in BEYOND_TEX_NAMES]
+BEYOND_PNG = {
+    name: report(f"{FIGURES}/{name}.png", caption=f"../../report/captions/{name}.rst",
+                 category="Beyond the paper")
+    for name in BEYOND_FIGURE_NAMES
+}
+
+# The replicate drops (workflow/scripts/ensemble.py) are made outside `make`; the noise floor
+# uses them when the file exists and reports "not available" otherwise. Snakemake evaluates
+# the input function when it builds the DAG, so a members.csv that appears later is a new,
+# newer input and reruns the noise floor and what depends on it.
+_members = BEYOND_CFG["noise_floor"]["members_csv"]
+ENSEMBLE_MEMBERS = f"{RESULTS}/{_members}" if _members else None
+
+
+def ensemble_members(wildcards):
+    if ENSEMBLE_MEMBERS and os.path.exists(ENSEMBLE_MEMBERS):
+        return {"members": ENSEMBLE_MEMBERS}
+    return {}
+
+
+# Settings every study shares (all from the config, so a change reruns what it touches).
+BEYOND_SETTINGS = config_sections("features", "simulation", "drop", "models", "beyond")
+
+
+rule kd_profiles:
+    input:
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        trajectories=CAMPAIGN_TRAJECTORIES,
+        code=package_files("kd", "evaluation", "models", "features", "runtime", "trajectory",
+                           "dataset", "campaign"),
+    output:
+        profiles=f"{BEYOND}/kd/profiles.csv",
+    params:
+        settings=config_sections("features", "simulation", "drop", "beyond"),
+    log:
+        f"{BEYOND_LOGS}/kd_profiles.log",
+    script:
+        "../scripts/beyond_kd_profiles.py"
+
+
+rule kd_baseline:
+    input:
+        profiles=rules.kd_profiles.output.profiles,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        predictions=f"{MAIN_MODELS_DIR}/predictions.csv",
+        code=package_files("kd", "evaluation", "models", "features", "runtime"),
+    output:
+        fit=f"{BEYOND}/kd/fit.json",
+        predictions=f"{BEYOND}/kd/predictions.csv",
+        comparison=f"{BEYOND}/kd/comparison.csv",
+    params:
+        settings=BEYOND_SETTINGS,
+    log:
+        f"{BEYOND_LOGS}/kd_baseline.log",
+    script:
+        "../scripts/beyond_kd_baseline.py"
+
+
+rule extrapolation_dataset:
+    input:
+        trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=EXTRA_KEYS),
+        stops=expand(rules.drop.output.stop, density_key=EXTRA_KEYS),
+        grains=f"{RESULTS}/bed/grains.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        code=package_files("dataset", "features", "trajectory", "runtime", "campaign"),
+    output:
+        drops=f"{BEYOND}/extrapolation/dataset/drops.csv",
+        features=f"{BEYOND}/extrapolation/dataset/features.csv",
+    params:
+        settings=config_sections("features", "simulation", "drop"),
+        densities_kg_m3=BEYOND_CFG["extrapolation"]["densities_kg_m3"],
+    log:
+        f"{BEYOND_LOGS}/extrapolation_dataset.log",
+    script:
+        "../scripts/beyond_extrapolation_dataset.py"
+
+
+rule extrapolation:
+    input:
+        profiles=rules.kd_profiles.output.profiles,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        extra_drops=rules.extrapolation_dataset.output.drops,
+        extra_features=rules.extrapolation_dataset.output.features,
+        code=package_files("kd", "evaluation", "models", "features", "runtime"),
+    output:
+        predictions=f"{BEYOND}/extrapolation/predictions.csv",
+        metrics=f"{BEYOND}/extrapolation/metrics.csv",
+        details=f"{BEYOND}/extrapolation/details.json",
+    params:
+        settings=BEYOND_SETTINGS,
+    log:
+        f"{BEYOND_LOGS}/extrapolation.log",
+    script:
+        "../scripts/beyond_extrapolation.py"
+
+
+rule bootstrap_test:
+    input:
+        kd=rules.kd_baseline.output.predictions,
+        code=package_files("evaluation", "kd", "models", "features", "runtime"),
+    output:
+        bootstrap=f"{BEYOND}/uncertainty/bootstrap.csv",
+    params:
+        uncertainty=canonical(BEYOND_CFG["uncertainty"]),
+    log:
+        f"{BEYOND_LOGS}/bootstrap_test.log",
+    script:
+        "../scripts/beyond_bootstrap.py"
+
+
+rule repeated_kfold:
+    input:
+        profiles=rules.kd_profiles.output.profiles,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        code=package_files("evaluation", "kd", "models", "features", "runtime"),
+    output:
+        folds=f"{BEYOND}/uncertainty/kfold_folds.csv",
+        out_of_fold=f"{BEYOND}/uncertainty/kfold_out_of_fold.csv",
+        summary=f"{BEYOND}/uncertainty/kfold_summary.csv",
+    params:
+        settings=BEYOND_SETTINGS,
+    log:
+        f"{BEYOND_LOGS}/repeated_kfold.log",
+    script:
+        "../scripts/beyond_kfold.py"
+
+
+rule learning_curve:
+    input:
+        profiles=rules.kd_profiles.output.profiles,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        bed=f"{RESULTS}/bed/bed.json",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        code=package_files("evaluation", "kd", "models", "features", "runtime"),
+    output:
+        curve=f"{BEYOND}/uncertainty/learning_curve.csv",
+        summary=f"{BEYOND}/uncertainty/learning_curve_summary.csv",
+    params:
+        settings=BEYOND_SETTINGS,
+    log:
+        f"{BEYOND_LOGS}/learning_curve.log",
+    script:
+        "../scripts/beyond_learning_curve.py"
+
+
+rule noise_floor:
+    input:
+        unpack(ensemble_members),
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        kd=rules.kd_baseline.output.predictions,
+        code=package_files("noise_floor", "evaluation", "kd", "models", "features", "runtime"),
+    output:
+        summary=f"{BEYOND}/noise_floor/noise_floor.json",
+        statistics=f"{BEYOND}/noise_floor/statistics.csv",
+    params:
+        settings=BEYOND_SETTINGS,
+        members_path=ENSEMBLE_MEMBERS or "",
+    log:
+        f"{BEYOND_LOGS}/noise_floor.log",
+    script:
+        "../scripts/beyond_noise_floor.py"
+
+
+# ------------------------------------------------------------------------ figures (one each)
+
+rule figure_kd_baseline:
+    input:
+        predictions=rules.kd_baseline.output.predictions,
+        fit=rules.kd_baseline.output.fit,
+        comparison=rules.kd_baseline.output.comparison,
+        features=f"{RESULTS}/dataset/features.csv",
+        drops=f"{RESULTS}/dataset/drops.csv",
+        trajectories=CAMPAIGN_TRAJECTORIES,
+        code=package_files("beyond_plots", "plotting", "kd", "evaluation", "models",
+                           "features", "runtime"),
+    output:
+        pdf=f"{FIGURES}/kd_baseline.pdf",
+        png=BEYOND_PNG["kd_baseline"],
+    params:
+        dpi=FIGURE_DPI,
+        window_s=config["features"]["main_window_s"],
+    log:
+        f"{FIGURE_LOGS}/kd_baseline.log",
+    script:
+        "../scripts/fig_kd_baseline.py"
+
+
+rule figure_extrapolation:
+    input:
+        predictions=rules.extrapolation.output.predictions,
+        metrics=rules.extrapolation.output.metrics,
+        details=rules.extrapolation.output.details,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        code=package_files("beyond_plots", "plotting", "evaluation", "kd", "models",
+                           "features", "runtime"),
+    output:
+        pdf=f"{FIGURES}/extrapolation.pdf",
+        png=BEYOND_PNG["extrapolation"],
+    params:
+        dpi=FIGURE_DPI,
+    log:
+        f"{FIGURE_LOGS}/extrapolation.log",
+    script:
+        "../scripts/fig_extrapolation.py"
+
+
+rule figure_uncertainty:
+    input:
+        bootstrap=rules.bootstrap_test.output.bootstrap,
+        folds=rules.repeated_kfold.output.folds,
+        kfold=rules.repeated_kfold.output.summary,
+        curve=rules.learning_curve.output.summary,
+        noise=rules.noise_floor.output.summary,
+        code=package_files("beyond_plots", "plotting", "evaluation", "kd", "models",
+                           "features", "runtime"),
+    output:
+        pdf=f"{FIGURES}/uncertainty.pdf",
+        png=BEYOND_PNG["uncertainty"],
+    params:
+        dpi=FIGURE_DPI,
+    log:
+        f"{FIGURE_LOGS}/uncertainty.log",
+    script:
+        "../scripts/fig_uncertainty.py"
+
+
+rule figure_noise_floor:
+    input:
+        unpack(ensemble_members),
+        noise=rules.noise_floor.output.summary,
+        statistics=rules.noise_floor.output.statistics,
+        bootstrap=rules.bootstrap_test.output.bootstrap,
+        kfold=rules.repeated_kfold.output.summary,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        code=package_files("beyond_plots", "plotting", "noise_floor", "evaluation", "kd",
+                           "models", "features", "runtime"),
+    output:
+        pdf=f"{FIGURES}/noise_floor.pdf",
+        png=BEYOND_PNG["noise_floor"],
+    params:
+        dpi=FIGURE_DPI,
+        setting=BEYOND_CFG["noise_floor"]["reference_setting"],
+    log:
+        f"{FIGURE_LOGS}/noise_floor.log",
+    script:
+        "../scripts/fig_noise_floor.py"
+
+
+# --------------------------------------------------------------------------------- report TeX
+
+rule beyond_tex_inputs:
+    input:
+        kd_fit=rules.kd_baseline.output.fit,
+        kd_comparison=rules.kd_baseline.output.comparison,
+        extrapolation=rules.extrapolation.output.metrics,
+        extrapolation_details=rules.extrapolation.output.details,
+        bootstrap=rules.bootstrap_test.output.bootstrap,
+        kfold=rules.repeated_kfold.output.summary,
+        curve=rules.learning_curve.output.summary,
+        noise=rules.noise_floor.output.summary,
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        code=package_files("beyond_report", "report", "plotting", "evaluation", "noise_floor",
+                           "kd", "models", "features", "runtime"),
+    output:
+        **{name: f"{RESULTS}/report/generated/{name}.tex" for name in BEYOND_TEX_NAMES},
+    params:
+        settings=BEYOND_SETTINGS,
+    log:
+        f"{FIGURE_LOGS}/beyond_tex_inputs.log",
+    script:
+        "../scripts/beyond_tex_inputs.py"
+
+
+rule beyond:
+    input:
+        BEYOND_FIGURE_FILES,
+        BEYOND_TEX,
