@@ -69,3 +69,20 @@ models:
 
 figures:
   dpi: 100
+
+# Beyond the paper on the small campaign: one extra drop, small resampling studies, no
+# replicate drops (the noise floor is reported as not available).
+beyond:
+  kd:
+    ell_grid_m_s2: {min: 2.0, max: 40.0, count: 9}
+  extrapolation:
+    train_below_kg_m3: 30.0
+    densities_kg_m3: [55.0]
+  uncertainty:
+    bootstrap_resamples: 200
+    kfold_repeats: 2
+    kfold_splits: 2
+    learning_curve_sizes: [2, 4]
+    learning_curve_repeats: 1
+  noise_floor:
+    members_csv: null

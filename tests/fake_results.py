@@ -398,6 +398,161 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
     return {"config": config, "density_keys": keys, "root": root}
 
 
+
+# ------------------------------------------------------------------------- beyond the paper
+
+def _fake_drop_rows(densities, config, y_sup, rng, first_id, late_seed=None):
+    """Label and main-window features of fake drops (extra drops or replicate members)."""
+    radius = config["drop"]["intruder_radius_m"]
+    fcfg = config["features"]
+    x0, y0 = config["bed"]["box_x_m"] / 2, y_sup + radius + config["drop"]["gap_m"]
+    drops, features = [], []
+    for k, rho in enumerate(densities):
+        trajectory, stop = fake_trajectory(
+            rho, x0, y0, 0.02616, radius, config["drop"]["block_time_s"],
+            config["simulation"]["output_interval_s"], config["drop"]["stop_speed_m_s"],
+            config["drop"]["max_blocks"], False, rng)
+        lowest = int(trajectory["y_m"].idxmin())
+        drops.append({"drop_id": first_id + k, "density_key": f"{rho:.3f}", "density_kg_m3": rho,
+                      "penetration_depth_m": y_sup - float(trajectory["y_m"].iloc[lowest]),
+                      "time_of_max_penetration_s": float(trajectory["time_s"].iloc[lowest]),
+                      "stop_reason": stop["stop_reason"], "included": True})
+        features.append({"drop_id": first_id + k, "density_key": f"{rho:.3f}",
+                         "window_s": fcfg["main_window_s"],
+                         **window_features(trajectory, fcfg["main_window_s"],
+                                           fcfg["early_subwindow_fraction"],
+                                           fcfg["late_subwindow_fraction"])})
+    return pd.DataFrame(drops), pd.DataFrame(features)
+
+
+def make_fake_beyond(root: str | Path, config: dict, members: bool = True,
+                     seed: int = 17) -> dict[str, Path]:
+    """The "Beyond the paper" artifacts of a fake tree (after make_fake_results), computed by
+    the real package code with small settings: beyond/kd, beyond/extrapolation (with fake
+    extra drops), beyond/uncertainty, beyond/noise_floor and, with ``members``, fake
+    replicate drops in ensembles/timestep/members.csv. Returns the artifact paths by name."""
+    from penetration import evaluation, kd, models, noise_floor
+    from penetration.config import _fill_defaults, load_schema
+
+    root = Path(root)
+    config = json.loads(json.dumps(config))
+    _fill_defaults(config, load_schema())
+    beyond = config["beyond"]
+    beyond["kd"]["ell_grid_m_s2"] = {"min": 2.0, "max": 40.0, "count": 5}
+    ucfg = beyond["uncertainty"]
+    ucfg.update({"bootstrap_resamples": 200, "kfold_repeats": 2, "learning_curve_repeats": 1})
+    ucfg["learning_curve_sizes"] = ucfg["learning_curve_sizes"][::3]
+    rng = np.random.default_rng(seed)
+    bed = json.loads((root / "bed" / "bed.json").read_text())
+    window = config["features"]["main_window_s"]
+    drops = models.read_drops(root / "dataset" / "drops.csv")
+    table = evaluation.campaign_table(drops, models.read_features(root / "dataset" / "features.csv"),
+                                      window)
+    keys = drops.set_index("drop_id").loc[table.index, "density_key"]
+    trajectories = [pd.read_csv(root / "trajectories" / f"rho_{k}.csv.gz") for k in keys]
+    out = root / "beyond"
+    paths = {name: out / rel for name, rel in {
+        "profiles": "kd/profiles.csv", "fit": "kd/fit.json", "kd_predictions": "kd/predictions.csv",
+        "comparison": "kd/comparison.csv", "extra_drops": "extrapolation/dataset/drops.csv",
+        "extra_features": "extrapolation/dataset/features.csv",
+        "extrapolation_predictions": "extrapolation/predictions.csv",
+        "extrapolation": "extrapolation/metrics.csv", "details": "extrapolation/details.json",
+        "bootstrap": "uncertainty/bootstrap.csv", "folds": "uncertainty/kfold_folds.csv",
+        "out_of_fold": "uncertainty/kfold_out_of_fold.csv", "kfold": "uncertainty/kfold_summary.csv",
+        "curve_raw": "uncertainty/learning_curve.csv",
+        "curve": "uncertainty/learning_curve_summary.csv", "noise": "noise_floor/noise_floor.json",
+        "statistics": "noise_floor/statistics.csv"}.items()}
+    for path in paths.values():
+        path.parent.mkdir(parents=True, exist_ok=True)
+
+    kcfg = beyond["kd"]
+    profiles = kd.trajectory_profiles(
+        table.index, trajectories, table, bed["y_sup_m"], kd.Windows.from_config(config["features"]),
+        evaluation.ell_grid(kcfg), config["drop"]["intruder_radius_m"],
+        config["simulation"]["gravity_m_s2"], kcfg["profile_step_s"], coarse_points=9,
+        refinements=12)
+    profiles.to_csv(paths["profiles"], index=False)
+    metrics_path = root / "models" / f"window_{round(window * 1000):03d}ms"
+    campaign = evaluation.load_campaign(config, root / "dataset" / "drops.csv",
+                                        root / "dataset" / "features.csv", paths["profiles"],
+                                        root / "bed" / "bed.json", metrics_path / "metrics.json")
+    # The fake tree's predictions.csv comes from its own split (train_test_split on the table
+    # rows); the KD comparison needs the models' split, so refit both models on it.
+    train_ids, test_ids = evaluation.paper_split(campaign, config["models"])
+    shipped = []
+    for name in models.MODEL_NAMES:
+        for split, ids in (("train", train_ids), ("test", test_ids)):
+            part = campaign.table.loc[ids]
+            predicted = evaluation.fit_predict(name, campaign, train_ids, part)
+            shipped.append(pd.DataFrame({
+                "drop_id": ids, "density_kg_m3": part["density_kg_m3"].to_numpy(),
+                "split": split, "model": name, "real_m": part["penetration_depth_m"].to_numpy(),
+                "predicted_m": predicted,
+                "normalised_residual": models.normalised_residual(
+                    predicted, part["penetration_depth_m"].to_numpy())}))
+    record, predictions, comparison = evaluation.baseline_comparison(
+        campaign, config["models"], pd.concat(shipped, ignore_index=True))
+    paths["fit"].write_text(json.dumps(record, indent=2))
+    predictions.to_csv(paths["kd_predictions"], index=False)
+    comparison.to_csv(paths["comparison"], index=False)
+
+    extra_drops, extra_features = _fake_drop_rows(
+        beyond["extrapolation"]["densities_kg_m3"], config, bed["y_sup_m"], rng, 100000)
+    extra_drops.to_csv(paths["extra_drops"], index=False)
+    extra_features.to_csv(paths["extra_features"], index=False)
+    small_grid = {**config["models"], "random_forest": {"n_estimators": [20], "max_depth": [3, 5],
+                                                        "min_samples_leaf": [2]}}
+    extra_predictions, extra_metrics, details = evaluation.extrapolation(
+        campaign, evaluation.extra_table(extra_drops, extra_features, window),
+        beyond["extrapolation"]["train_below_kg_m3"], train_ids, small_grid)
+    extra_predictions.to_csv(paths["extrapolation_predictions"], index=False)
+    extra_metrics.to_csv(paths["extrapolation"], index=False)
+    paths["details"].write_text(json.dumps(details, indent=2))
+
+    test = predictions[predictions["split"] == "test"]
+    wide = test.pivot(index="drop_id", columns="model", values="predicted_m")
+    real = test.drop_duplicates("drop_id").set_index("drop_id").loc[wide.index, "real_m"]
+    evaluation.paired_bootstrap(real.to_numpy(), {m: wide[m].to_numpy()
+                                                  for m in evaluation.MODEL_ORDER},
+                                ucfg["bootstrap_resamples"], ucfg["seed"], ucfg["confidence"],
+                                evaluation.DIFFERENCES).to_csv(paths["bootstrap"], index=False)
+    folds, out_of_fold = evaluation.repeated_kfold(campaign, evaluation.MODEL_ORDER,
+                                                   ucfg["kfold_repeats"], ucfg["kfold_splits"],
+                                                   ucfg["seed"])
+    folds.to_csv(paths["folds"], index=False)
+    out_of_fold.to_csv(paths["out_of_fold"], index=False)
+    evaluation.summarise_folds(folds, out_of_fold, ucfg["confidence"]).to_csv(paths["kfold"],
+                                                                             index=False)
+    curve = evaluation.learning_curve(campaign, evaluation.MODEL_ORDER,
+                                      ucfg["learning_curve_sizes"], ucfg["learning_curve_repeats"],
+                                      ucfg["kfold_splits"], ucfg["seed"])
+    curve.to_csv(paths["curve_raw"], index=False)
+    evaluation.summarise_learning_curve(curve, ucfg["confidence"]).to_csv(paths["curve"],
+                                                                         index=False)
+
+    member_table = None
+    if members:
+        densities = [rho for rho in (10.0, 27.5, 45.0) for _ in range(5)]
+        member_drops, member_features = _fake_drop_rows(densities, config, bed["y_sup_m"], rng, 0)
+        member_table = member_drops.merge(member_features.drop(columns="density_key"),
+                                          on="drop_id")
+        member_table.insert(0, "setting", beyond["noise_floor"]["reference_setting"])
+        member_table["x0_offset_m"] = np.tile([-1e-6, -5e-7, 0.0, 5e-7, 1e-6], 3)
+        member_table["timestep_s"] = config["simulation"]["timestep_s"]
+        paths["members"] = root / "ensembles" / "timestep" / "members.csv"
+        paths["members"].parent.mkdir(parents=True, exist_ok=True)
+        member_table.to_csv(paths["members"], index=False)
+    splits = evaluation.kfold_splits(table.index, ucfg["kfold_repeats"], ucfg["kfold_splits"],
+                                     ucfg["seed"])
+    summary, statistics = noise_floor.noise_floor(
+        member_table, beyond["noise_floor"]["reference_setting"], table, test_ids, splits,
+        ucfg["confidence"], source="members.csv" if members else None)
+    paths["noise"].write_text(json.dumps(summary, indent=2))
+    statistics.to_csv(paths["statistics"], index=False)
+    paths["config"] = config  # the settings used (beyond section with the small overrides)
+    return paths
+
+
 if __name__ == "__main__":
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/fake_results")
     count = int(sys.argv[2]) if len(sys.argv) > 2 else None

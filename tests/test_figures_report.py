@@ -18,7 +18,8 @@ import pandas as pd
 import pytest
 
 import fake_results
-from penetration import costs, plotting, report
+from penetration import (beyond_plots, beyond_report, costs, evaluation, models, noise_floor,
+                         plotting, report)
 from penetration.dataset import density_key_of_path, load_stop
 
 REPO = Path(__file__).resolve().parent.parent
@@ -104,6 +105,60 @@ def _write_tex_inputs(root: Path, config: dict) -> dict[str, Path]:
     return outputs
 
 
+def _draw_beyond_figures(root: Path, config: dict, paths: dict) -> dict[str, tuple[Path, Path]]:
+    """What the four beyond fig_*.py scripts do."""
+    drops = plotting.read_drops(root / "dataset" / "drops.csv")
+    record = json.loads(paths["fit"].read_text())
+    table = evaluation.campaign_table(models.read_drops(root / "dataset" / "drops.csv"),
+                                      models.read_features(root / "dataset" / "features.csv"),
+                                      config["features"]["main_window_s"])
+    keys = drops.set_index("drop_id")["density_key"]
+    noise = json.loads(paths["noise"].read_text())
+    members = (noise_floor.reference_members(pd.read_csv(paths["members"]),
+                                             config["beyond"]["noise_floor"]["reference_setting"])
+               if "members" in paths else None)
+    figures = {
+        "kd_baseline": lambda: beyond_plots.kd_baseline_figure(
+            pd.read_csv(paths["kd_predictions"]), pd.read_csv(paths["comparison"]),
+            beyond_plots.kd_examples(record, table, lambda i: pd.read_csv(
+                root / "trajectories" / f"rho_{keys.loc[i]}.csv.gz")),
+            record["y_sup_m"], record["windows"]["window_s"], record["post_hoc"]),
+        "extrapolation": lambda: beyond_plots.extrapolation_figure(
+            pd.read_csv(paths["extrapolation_predictions"]), drops,
+            json.loads(paths["details"].read_text())["train_below_kg_m3"]),
+        "uncertainty": lambda: beyond_plots.uncertainty_figure(
+            pd.read_csv(paths["bootstrap"]), pd.read_csv(paths["folds"]),
+            pd.read_csv(paths["kfold"]), pd.read_csv(paths["curve"]), noise),
+        "noise_floor": lambda: beyond_plots.noise_floor_figure(
+            members, drops, noise, pd.read_csv(paths["bootstrap"]), pd.read_csv(paths["kfold"])),
+    }
+    out = {}
+    for name, draw in figures.items():
+        pdf, png = root / "figures" / f"{name}.pdf", root / "figures" / f"{name}.png"
+        plotting.save_figure(draw(), pdf, png, dpi=config["figures"]["dpi"])
+        out[name] = (pdf, png)
+    return out
+
+
+def _write_beyond_tex(root: Path, config: dict, paths: dict) -> dict[str, Path]:
+    window_ms = round(config["features"]["main_window_s"] * 1000)
+    data = beyond_report.load_beyond_data(
+        paths["config"], kd_fit=paths["fit"], kd_comparison=paths["comparison"],
+        extrapolation=paths["extrapolation"], extrapolation_details=paths["details"],
+        bootstrap=paths["bootstrap"], kfold=paths["kfold"], curve=paths["curve"],
+        noise=paths["noise"], metrics=root / "models" / f"window_{window_ms:03d}ms" / "metrics.json")
+    outputs = {name: root / "report" / "generated" / f"{name}.tex"
+               for name in beyond_report.GENERATED_FILES}
+    beyond_report.write_beyond_tex(data, outputs)
+    return outputs
+
+
+def _beyond(root: Path, config: dict, members: bool) -> dict:
+    paths = fake_results.make_fake_beyond(root, config, members=members)
+    return {"paths": paths, "figures": _draw_beyond_figures(root, paths["config"], paths),
+            "tex": _write_beyond_tex(root, config, paths)}
+
+
 @pytest.fixture(scope="module")
 def full_tree(tmp_path_factory):
     """The default campaign (100 drops, nine windows), figures and TeX inputs."""
@@ -112,7 +167,7 @@ def full_tree(tmp_path_factory):
     config = made["config"]
     config["figures"] = {**config["figures"], "dpi": 100}  # PNG resolution does not matter here
     return {"root": root, "config": config, "figures": _draw_all_figures(root, config),
-            "tex": _write_tex_inputs(root, config)}
+            "tex": _write_tex_inputs(root, config), "beyond": _beyond(root, config, True)}
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +182,8 @@ def reduced_tree(tmp_path_factory):
     made = fake_results.make_fake_results(root, config, all_snapshots=False)
     return {"root": root, "config": made["config"],
             "figures": _draw_all_figures(root, made["config"]),
-            "tex": _write_tex_inputs(root, made["config"])}
+            "tex": _write_tex_inputs(root, made["config"]),
+            "beyond": _beyond(root, made["config"], False)}
 
 
 def _png_size(path: Path) -> tuple[int, int]:
@@ -279,6 +335,59 @@ def test_tex_inputs_of_a_small_campaign(reduced_tree):
                          .read_text())
     assert macros["NTest"] == str(metrics["n_test"]) and metrics["n_test"] <= 2
     assert "SweepRidgeTestRsqThirty" in macros and "SweepRidgeTestRsqFirst" in macros
+
+
+# ------------------------------------------------------------------------ beyond the paper
+
+BEYOND_FIGURES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor"]
+
+
+@pytest.mark.parametrize("name", BEYOND_FIGURES)
+def test_every_beyond_figure_is_written(full_tree, reduced_tree, name):
+    for tree in (full_tree, reduced_tree):
+        pdf, png = tree["beyond"]["figures"][name]
+        assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 8_000
+        width, height = _png_size(png)
+        assert width > 350 and height > 200
+
+
+def test_beyond_numbers_equal_the_artifacts(full_tree):
+    macros = report.parse_macros(full_tree["beyond"]["tex"]["beyond_numbers"].read_text())
+    paths = full_tree["beyond"]["paths"]
+    comparison = pd.read_csv(paths["comparison"]).set_index(["model", "split"])
+    assert macros["KDTestRsq"] == report.fmt_r2(comparison.loc[("kd", "test"), "r2"])
+    assert macros["KDTestRMSEMm"] == report.fmt_mm(comparison.loc[("kd", "test"), "rmse_m"])
+    boot = pd.read_csv(paths["bootstrap"]).set_index(["model", "metric"])
+    assert macros["BootForestRsqLow"] == report.fmt_r2(boot.loc[("random_forest", "r2"), "low"])
+    assert macros["BootDiffForestRidgeRsqHigh"] == report.fmt_r2(
+        boot.loc[("random_forest-ridge", "r2"), "high"])
+    kfold = pd.read_csv(paths["kfold"]).set_index(["model", "metric"])
+    assert macros["FoldKDRsqMean"] == report.fmt_r2(kfold.loc[("kd", "r2"), "mean"])
+    extra = pd.read_csv(paths["extrapolation"]).set_index(["scenario", "model"])
+    assert macros["ExtraLowHighForestRMSEMm"] == report.fmt_mm(
+        extra.loc[("low_to_high", "random_forest"), "rmse_m"])
+    noise = json.loads(paths["noise"].read_text())
+    assert macros["NoiseRsqMax"] == report.fmt_r2(noise["dataset"]["r2_max"])
+    assert macros["NoiseRMSEFloorMm"] == report.fmt_mm(noise["dataset"]["rmse_floor_m"])
+    fit = json.loads(paths["fit"].read_text())
+    assert macros["KDEll"] == report.tex_number(fit["ell_m_s2"], 2)
+    # No clash with the reproduction's macros.
+    assert not set(macros) & set(_macros(full_tree))
+
+
+def test_beyond_text_uses_defined_macros(full_tree, reduced_tree):
+    for tree in (full_tree, reduced_tree):
+        defined = set(_macros(tree)) | set(report.parse_macros(
+            tree["beyond"]["tex"]["beyond_numbers"].read_text()))
+        defined |= {"Rsq", "dpen", "rhointr", "ysup", "Tmax", "ref", "texttt", "paragraph",
+                    "FoldCount", "max", "mathrm", "textmu", "ensuremath"}
+        for name in ("beyond_conclusion", "beyond_noise"):
+            text = tree["beyond"]["tex"][name].read_text()
+            used = set(re.findall(r"\\([A-Z][A-Za-z]+)", text))
+            assert used <= defined, (name, used - defined)
+    reduced_noise = reduced_tree["beyond"]["tex"]["beyond_noise"].read_text()
+    assert "not available" in reduced_noise
+    assert "not available" in reduced_tree["beyond"]["tex"]["beyond_table_models"].read_text()
 
 
 # ---------------------------------------------------------------------------------- LaTeX

@@ -54,9 +54,12 @@ def planned_jobs(output: str) -> dict[str, int]:
 def test_dry_run_of_the_full_campaign_plans_one_settle_and_100_drops(tmp_path):
     result = snakemake(tmp_path, "-n", configfile=REPO / "config.yaml")
     jobs = planned_jobs(result.stdout + result.stderr)
+    # The campaign's 100 drops plus the extrapolation drops of "Beyond the paper".
+    extra = len(load_config(REPO / "config.yaml")["beyond"]["extrapolation"]["densities_kg_m3"])
     assert jobs["settle_bed"] == 1
-    assert jobs["drop"] == 100
-    assert jobs["parse_trajectory"] == 100
+    assert jobs["drop"] == 100 + extra
+    assert jobs["parse_trajectory"] == 100 + extra
+    assert jobs["kd_profiles"] == 1 and jobs["beyond_tex_inputs"] == 1
     assert jobs["build_dataset"] == 1
     windows = len(set(load_config(REPO / "config.yaml")["features"]["windows_s"]))
     assert jobs["fit_models"] == windows
@@ -193,7 +196,8 @@ def test_a_material_change_reruns_the_settle_and_every_drop(reduced_run, tmp_pat
     changed = tmp_path / "changed.yaml"
     changed.write_text(yaml.safe_dump(changed_config))
     jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
-    assert jobs["settle_bed"] == 1 and jobs["drop"] == config["campaign"]["size"]
+    extra = len(config["beyond"]["extrapolation"]["densities_kg_m3"])
+    assert jobs["settle_bed"] == 1 and jobs["drop"] == config["campaign"]["size"] + extra
 
 
 @pytest.mark.e2e

@@ -38,6 +38,27 @@ def _panel_label(ax, letter: str) -> None:
 
 # -------------------------------------------------------------------------- 1 KD baseline
 
+def kd_examples(record: Mapping, table: pd.DataFrame, trajectory_of, count: int = 3
+                ) -> list[tuple[float, pd.DataFrame, np.ndarray, np.ndarray]]:
+    """The test drops panel (b) of :func:`kd_baseline_figure` draws: the lightest, the median
+    and the densest (``count`` of them), each with its measured trajectory
+    (``trajectory_of(drop_id)``) and the KD prediction integrated from T_MAX to its end.
+    ``record``: kd/fit.json; ``table``: main-window features indexed by drop_id."""
+    from . import kd
+
+    fit = kd.fit_from_dict({k: record[k] for k in kd.KDFit.__dataclass_fields__})
+    test = table.loc[record["test_ids"]].sort_values("density_kg_m3")
+    positions = sorted(set(np.linspace(0, len(test) - 1, count).round().astype(int)))
+    examples = []
+    for drop_id in test.index[positions]:
+        trajectory = trajectory_of(drop_id)
+        duration = float(trajectory["time_s"].iloc[-1]) - fit.windows.window_s
+        times, depths = kd.predicted_trajectory(fit, test.loc[[drop_id]], duration)
+        examples.append((float(test.loc[drop_id, "density_kg_m3"]), trajectory, times,
+                         depths[0]))
+    return examples
+
+
 def kd_baseline_figure(predictions: pd.DataFrame, comparison: pd.DataFrame,
                        examples: Sequence[tuple[float, pd.DataFrame, np.ndarray, np.ndarray]],
                        y_sup_m: float, window_s: float, post_hoc: Mapping) -> Figure:
@@ -68,7 +89,7 @@ def kd_baseline_figure(predictions: pd.DataFrame, comparison: pd.DataFrame,
     _mm_axes(ax_pred)
     ax_pred.set_xlabel(f"real {DPEN} (mm)")
     ax_pred.set_ylabel(f"predicted {DPEN} (mm)")
-    ax_pred.legend(loc="upper left", fontsize=6.5, handletextpad=0.2, borderaxespad=0.2)
+    ax_pred.legend(loc="lower right", fontsize=6.2, handletextpad=0.1, borderaxespad=0.1)
     ax_pred.set_title(f"test drops ($n$ = {test['drop_id'].nunique()})")
     _panel_label(ax_pred, "a")
 
@@ -159,7 +180,7 @@ def extrapolation_figure(predictions: pd.DataFrame, drops: pd.DataFrame, train_b
         set_axis_scale(ax.yaxis, MM_PER_M)
     ax_depth.set_ylabel(f"{DPEN} (mm)")
     ax_error.set_ylabel(f"predicted $-$ real {DPEN} (mm)")
-    ax_depth.legend(loc="upper left", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2)
+    ax_depth.legend(loc="lower right", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2)
     ax_error.legend(loc="lower left", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2,
                     ncol=1)
     _panel_label(ax_depth, "a")
@@ -209,7 +230,7 @@ def uncertainty_figure(bootstrap: pd.DataFrame, folds: pd.DataFrame, kfold: pd.D
     _ceiling_band(ax_ci, noise, "r2")
     ax_ci.set_xticks(range(len(ORDER)), [NAMES[n].replace("–", "–\n") for n in ORDER])
     ax_ci.set_ylabel("$R^2$")
-    ax_ci.legend(loc="lower left", fontsize=6.5, borderaxespad=0.2)
+    ax_ci.legend(loc="lower center", fontsize=6.5, borderaxespad=0.2)
     _panel_label(ax_ci, "a")
 
     for name in ORDER:

@@ -7,6 +7,8 @@
   ceiling and density oracle as reference rows;
 - beyond_table_extrapolation.tex: each model's errors trained below the density threshold
   and tested above it or on the extra drops;
+- beyond_noise.tex: the noise-floor paragraph (its wording depends on whether replicate drops
+  are available);
 - beyond_conclusion.tex: what holds of the paper's claims, worded from the numbers.
 
 Every value comes from the artifacts of workflow/rules/beyond.smk or the configuration.
@@ -32,7 +34,9 @@ NAME = {"ridge": "Ridge", "random_forest": "Random Forest", "kd": "Katsuragi--Du
 SCENARIO_MACRO = {"low_to_high": "LowHigh", "low_to_extra": "LowExtra",
                   "split_to_extra": "SplitExtra"}
 GENERATED_FILES = ("beyond_numbers", "beyond_table_models", "beyond_table_extrapolation",
-                   "beyond_conclusion")
+                   "beyond_noise", "beyond_conclusion")
+# The extrapolation table quotes R^2 only for test sets of at least this many drops.
+MIN_DROPS_FOR_R2 = 5
 NA = "n/a"
 
 
@@ -214,10 +218,9 @@ def build_macros(data: BeyondData) -> Macros:
         sds = noise["label_sd_m"]
         m.add("NoiseSdMinMm", fmt_mm(min(sds.values())))
         m.add("NoiseSdMaxMm", fmt_mm(max(sds.values())))
-        ratios = {c: noise["features"][c]["ratio"] for c in FEATURE_COLUMNS}
-        m.add("NoiseFeatureRatioMaxPercent", fmt_percent(max(ratios.values()), 1))
-        vertical = ("y_m", "vy_m_s", "ay_early_m_s2", "ay_late_m_s2")
-        m.add("NoiseVerticalRatioMaxPercent", fmt_percent(max(ratios[c] for c in vertical), 1))
+        for column in FEATURE_COLUMNS:
+            m.add(f"NoiseRatio{FEATURE_MACRO[column]}Percent",
+                  fmt_percent(noise["features"][column]["ratio"], 0))
         r = noise["within_density_r_with_label"]
         m.add("NoiseWithinRMax", tex_number(max(abs(v) for v in r.values()), 2))
         for model in MODELS:
@@ -225,8 +228,8 @@ def build_macros(data: BeyondData) -> Macros:
             ratio = float(rmse["mean"]) / noise["dataset"]["rmse_floor_m"]
             m.add(f"Noise{MACRO[model]}RMSERatio", tex_number(ratio, 2))
     else:
-        for name in ("NoiseSdMinMm", "NoiseSdMaxMm", "NoiseFeatureRatioMaxPercent",
-                     "NoiseVerticalRatioMaxPercent", "NoiseWithinRMax",
+        for name in ("NoiseSdMinMm", "NoiseSdMaxMm", "NoiseWithinRMax",
+                     *(f"NoiseRatio{FEATURE_MACRO[c]}Percent" for c in FEATURE_COLUMNS),
                      *(f"Noise{MACRO[model]}RMSERatio" for model in MODELS)):
             m.add(name, NA)
     return m
@@ -299,8 +302,9 @@ def extrapolation_table(data: BeyondData) -> str:
         cells = [NAME[model]]
         for scenario in present:
             row = data.extra(scenario, model)
+            r2 = _value(row, "r2") if row is not None and row["n"] >= MIN_DROPS_FOR_R2 else None
             cells += [fmt_mm(_value(row, "rmse_m")), fmt_mm(_value(row, "bias_m")),
-                      fmt_r2(_value(row, "r2"))]
+                      fmt_r2(r2) if r2 is not None else "---"]
         lines.append(" & ".join(cells) + r" \\")
     counts = []
     for scenario in present:
@@ -400,6 +404,11 @@ def conclusion_paragraph(data: BeyondData) -> str:
             out.append("Trained below \\ExtraThreshold~kg/m$^3$ and tested above, the RMSE is "
                        "\\ExtraLowHighRidgeRMSEMm{} (Ridge), \\ExtraLowHighForestRMSEMm{} "
                        "(Random Forest) and \\ExtraLowHighKDRMSEMm~mm (physics baseline).")
+    if data.extra("low_to_extra", "kd") is not None:
+        out.append("Trained below \\ExtraThreshold~kg/m$^3$, the physics baseline still "
+                   "predicts the \\ExtraNDrops{} extra drops at \\ExtraDensities~kg/m$^3$ "
+                   "to \\ExtraLowExtraKDRMSEMm~mm (RMSE), against \\ExtraLowExtraRidgeRMSEMm{} "
+                   "(Ridge) and \\ExtraLowExtraForestRMSEMm~mm (Random Forest).")
     if data.extra("split_to_extra", "kd") is not None:
         out.append("On the \\ExtraNDrops{} extra drops outside the campaign "
                    "(\\ExtraDensities~kg/m$^3$) the models trained on the paper's split miss "
@@ -421,6 +430,11 @@ def conclusion_paragraph(data: BeyondData) -> str:
                    "$\\CurveKDRsqMax$)"
                    + (", so more drops would not change the ranking." if gain < 0.01 else
                       ", so more drops would still help."))
+        first = data.curve[data.curve["n_train"] == sizes[0]].set_index("model")["r2_median"]
+        if first["kd"] >= first["random_forest"] + 0.02:
+            out.append("The physics baseline needs few drops: with \\CurveSizeMin{} it "
+                       "already reaches $\\CurveKDRsqMin$, where the forest has "
+                       "$\\CurveForestRsqMin$.")
 
     # Noise floor and the paper's determinism.
     noise = data.noise
@@ -435,11 +449,15 @@ def conclusion_paragraph(data: BeyondData) -> str:
                    "\\NoiseRMSEFloorMm~mm (interval \\NoiseRMSEFloorLowMm--"
                    "\\NoiseRMSEFloorHighMm~mm), i.e.\\ $R^2_{\\max}=\\NoiseRsqMax$ over the "
                    "dataset.")
-        if best <= noise["dataset"]["rmse_floor_high_m"]:
-            out.append("The best models are at that floor (RMSE over the folds "
+        high = noise["dataset"]["rmse_floor_high_m"]
+        ridge_above = float(data.fold("ridge", "rmse_m")["mean"]) > high
+        if best <= high:
+            out.append("The best models come within the floor's interval (fold-mean RMSE "
                        "\\NoiseForestRMSERatio{} (Random Forest) and \\NoiseKDRMSERatio{} "
-                       "(physics baseline) times the floor): their remaining error is the "
-                       "chaos of the drops, not a lack of model.")
+                       "(physics baseline) times the floor), so most of what they still miss is "
+                       "the chaos of the drops rather than a lack of model"
+                       + ("; Ridge, at \\NoiseRidgeRMSERatio{} times the floor, is above it."
+                          if ridge_above else "."))
         else:
             out.append("The models stay above that floor (RMSE over the folds "
                        "\\NoiseRidgeRMSERatio, \\NoiseForestRMSERatio{} and \\NoiseKDRMSERatio{} "
@@ -451,11 +469,62 @@ def conclusion_paragraph(data: BeyondData) -> str:
         + "\n".join(out) + "\n"
 
 
+def noise_paragraph(data: BeyondData) -> str:
+    """The noise-floor paragraph of the section (macros of beyond_numbers)."""
+    head = ("\\paragraph{Noise floor.}\n"
+            "The campaign drops the intruder onto one bed from one point, which the paper takes "
+            "to make the outcome deterministic for a given density. ")
+    oracle = ("The density oracle, which knows \\rhointr{}, reaches $\\Rsq=\\OracleRsq$ "
+              "(RMSE \\OracleRMSEMm~mm) out of fold (Fig.~\\ref{fig:noise}).")
+    if not data.noise.get("available"):
+        return ("% Generated by workflow/scripts/beyond_tex_inputs.py.\n" + head +
+                "Replicate drops that measure how far that holds are not available to this run "
+                "(\\texttt{beyond.noise\\_floor.members\\_csv}), so no noise floor is "
+                "given. " + oracle + "\n")
+    noise = data.noise
+    largest_r = max(abs(v) for v in noise["within_density_r_with_label"].values())
+    if largest_r < 0.5:
+        follows = ("yet none of them follows the scatter of the label measurably (largest "
+                   "within-density correlation with \\dpen{} $|r|=\\NoiseWithinRMax$). ")
+    else:
+        follows = ("and some follow the scatter of the label (within-density correlation with "
+                   "\\dpen{} up to $|r|=\\NoiseWithinRMax$), so the ceiling below is "
+                   "conservative. ")
+    ratios = {c: noise["features"][c]["ratio"] for c in FEATURE_COLUMNS}
+    chosen = data.kd_fit["deceleration_feature"]
+    others = [c for c in data.kd_fit["candidates"] if c != chosen]
+    late = ""
+    if others and ratios[others[0]] > 2 * ratios[chosen]:
+        late = ("The slope the physics baseline passes over, \\KDOtherFeature, is the noisier "
+                "of the two, which is why its training error is the larger. ")
+    return ("% Generated by workflow/scripts/beyond_tex_inputs.py.\n" + head +
+            "Replicate drops (\\NoiseMembers{} drops at \\NoiseDensities~kg/m$^3$, "
+            "\\NoisePerDensity{} or more per density, the release point shifted by up to "
+            "\\NoiseOffsetMaxUm~\\textmu m, setting \\NoiseSetting) measure how far that "
+            "holds: the standard deviation of \\dpen{} at one density is "
+            "\\NoiseSdMinMm--\\NoiseSdMaxMm~mm (pooled \\NoisePooledSdMm~mm, interval "
+            "\\NoisePooledSdLowMm--\\NoisePooledSdHighMm~mm). The chaos already shows in the "
+            "window: within one density the features scatter by \\NoiseRatioYPercent\\,\\% "
+            "(\\FeatY), \\NoiseRatioVyPercent\\,\\% (\\FeatVy), "
+            "\\NoiseRatioAyEarlyPercent\\,\\% (\\FeatAyEarly), "
+            "\\NoiseRatioAyLatePercent\\,\\% (\\FeatAyLate), "
+            "\\NoiseRatioVxPercent\\,\\% (\\FeatVx) and \\NoiseRatioDxPercent\\,\\% "
+            "(\\FeatDx) of their spread over the campaign (pooled within-density standard "
+            "deviation over the campaign's), " + follows + late +
+            "Interpolated "
+            "in \\rhointr{} and averaged over the drops, that scatter is an RMSE no model of "
+            "the early window can beat, \\NoiseRMSEFloorMm~mm "
+            "(\\NoiseRMSEFloorLowMm--\\NoiseRMSEFloorHighMm~mm), and a ceiling "
+            "$R^2_{\\max}=\\NoiseRsqMax$ ($\\NoiseRsqMaxLow$--$\\NoiseRsqMaxHigh$) over "
+            "the dataset ($\\NoiseTestRsqMax$ on the test drops). " + oracle + "\n")
+
+
 def write_beyond_tex(data: BeyondData, outputs: Mapping[str, str | Path]) -> None:
     texts = {
         "beyond_numbers": build_macros(data).render(),
         "beyond_table_models": models_table(data),
         "beyond_table_extrapolation": extrapolation_table(data),
+        "beyond_noise": noise_paragraph(data),
         "beyond_conclusion": conclusion_paragraph(data),
     }
     missing = set(GENERATED_FILES) - set(outputs)

@@ -28,7 +28,7 @@ BEYOND_FIGURE_FILES = [f"{FIGURES}/{name}.{ext}" for name in BEYOND_FIGURE_NAMES
                        for ext in ("pdf", "png")]
 BEYOND_FIGURE_PDFS = [f"{FIGURES}/{name}.pdf" for name in BEYOND_FIGURE_NAMES]
 BEYOND_TEX_NAMES = ["beyond_numbers", "beyond_table_models", "beyond_table_extrapolation",
-                    "beyond_conclusion"]
+                    "beyond_noise", "beyond_conclusion"]
 BEYOND_TEX = [f"{RESULTS}/report/generated/{name}.tex" for name in BEYOND_TEX_NAMES]
 BEYOND_PNG = {
     name: report(f"{FIGURES}/{name}.png", caption=f"../../report/captions/{name}.rst",
@@ -68,6 +68,8 @@ rule kd_profiles:
         settings=config_sections("features", "simulation", "drop", "beyond"),
     log:
         f"{BEYOND_LOGS}/kd_profiles.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/kd_profiles.tsv"
     script:
         "../scripts/beyond_kd_profiles.py"
 
@@ -89,6 +91,8 @@ rule kd_baseline:
         settings=BEYOND_SETTINGS,
     log:
         f"{BEYOND_LOGS}/kd_baseline.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/kd_baseline.tsv"
     script:
         "../scripts/beyond_kd_baseline.py"
 
@@ -108,6 +112,8 @@ rule extrapolation_dataset:
         densities_kg_m3=BEYOND_CFG["extrapolation"]["densities_kg_m3"],
     log:
         f"{BEYOND_LOGS}/extrapolation_dataset.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/extrapolation_dataset.tsv"
     script:
         "../scripts/beyond_extrapolation_dataset.py"
 
@@ -130,6 +136,8 @@ rule extrapolation:
         settings=BEYOND_SETTINGS,
     log:
         f"{BEYOND_LOGS}/extrapolation.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/extrapolation.tsv"
     script:
         "../scripts/beyond_extrapolation.py"
 
@@ -144,6 +152,8 @@ rule bootstrap_test:
         uncertainty=canonical(BEYOND_CFG["uncertainty"]),
     log:
         f"{BEYOND_LOGS}/bootstrap_test.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/bootstrap_test.tsv"
     script:
         "../scripts/beyond_bootstrap.py"
 
@@ -164,6 +174,8 @@ rule repeated_kfold:
         settings=BEYOND_SETTINGS,
     log:
         f"{BEYOND_LOGS}/repeated_kfold.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/repeated_kfold.tsv"
     script:
         "../scripts/beyond_kfold.py"
 
@@ -183,6 +195,8 @@ rule learning_curve:
         settings=BEYOND_SETTINGS,
     log:
         f"{BEYOND_LOGS}/learning_curve.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/learning_curve.tsv"
     script:
         "../scripts/beyond_learning_curve.py"
 
@@ -202,6 +216,8 @@ rule noise_floor:
         members_path=ENSEMBLE_MEMBERS or "",
     log:
         f"{BEYOND_LOGS}/noise_floor.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/noise_floor.tsv"
     script:
         "../scripts/beyond_noise_floor.py"
 
