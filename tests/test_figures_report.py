@@ -122,7 +122,7 @@ def _draw_beyond_figures(root: Path, config: dict, paths: dict) -> dict[str, tup
             pd.read_csv(paths["kd_predictions"]), pd.read_csv(paths["comparison"]),
             beyond_plots.kd_examples(record, table, lambda i: pd.read_csv(
                 root / "trajectories" / f"rho_{keys.loc[i]}.csv.gz")),
-            record["y_sup_m"], record["windows"]["window_s"], record["post_hoc"]),
+            record["y_sup_m"], record["windows"]["window_s"]),
         "extrapolation": lambda: beyond_plots.extrapolation_figure(
             pd.read_csv(paths["extrapolation_predictions"]), drops,
             json.loads(paths["details"].read_text())["train_below_kg_m3"]),

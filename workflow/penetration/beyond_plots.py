@@ -18,6 +18,7 @@ from .plotting import (DENSITY_QUANTITY, FULL_WIDTH_IN, MM_PER_M, MODEL_COLOURS,
 
 COLOURS = {**MODEL_COLOURS, "kd": "tab:green"}
 NAMES = {**MODEL_NAMES, "kd": "Katsuragi–Durian"}
+SHORT = {"ridge": "Ridge", "random_forest": "RF", "kd": "KD"}
 MARKERS = {"ridge": "s", "random_forest": "o", "kd": "^"}
 ORDER = ("ridge", "random_forest", "kd")
 DPEN = r"$d_{\mathrm{pen}}$"
@@ -61,7 +62,7 @@ def kd_examples(record: Mapping, table: pd.DataFrame, trajectory_of, count: int 
 
 def kd_baseline_figure(predictions: pd.DataFrame, comparison: pd.DataFrame,
                        examples: Sequence[tuple[float, pd.DataFrame, np.ndarray, np.ndarray]],
-                       y_sup_m: float, window_s: float, post_hoc: Mapping) -> Figure:
+                       y_sup_m: float, window_s: float) -> Figure:
     """(a) predicted against real d_pen of the test drops for the three models; (b) measured
     depth against time of a few test drops beside the KD prediction integrated from T_MAX;
     (c) the drag length d1 = 1/beta inferred from each drop's window against rho (post hoc).
@@ -82,14 +83,15 @@ def kd_baseline_figure(predictions: pd.DataFrame, comparison: pd.DataFrame,
         ax_pred.scatter(part["real_m"], part["predicted_m"], s=16, marker=MARKERS[name],
                         facecolor="none" if name != "kd" else COLOURS[name],
                         edgecolor=COLOURS[name], linewidths=0.8, zorder=3 if name == "kd" else 2,
-                        label=f"{NAMES[name]} ($R^2$ {number_text(scores.loc[name, 'r2'], 3)})")
+                        label=f"{SHORT[name]} {number_text(scores.loc[name, 'r2'], 3)}")
     ax_pred.set_xlim(limits)
     ax_pred.set_ylim(limits)
     ax_pred.set_aspect("equal")
     _mm_axes(ax_pred)
     ax_pred.set_xlabel(f"real {DPEN} (mm)")
     ax_pred.set_ylabel(f"predicted {DPEN} (mm)")
-    ax_pred.legend(loc="lower right", fontsize=6.2, handletextpad=0.1, borderaxespad=0.1)
+    ax_pred.legend(loc="lower right", fontsize=6.2, handletextpad=0.1, borderaxespad=0.1,
+                   title="test $R^2$", title_fontsize=6.5, alignment="left")
     ax_pred.set_title(f"test drops ($n$ = {test['drop_id'].nunique()})")
     _panel_label(ax_pred, "a")
 
@@ -153,7 +155,7 @@ def extrapolation_figure(predictions: pd.DataFrame, drops: pd.DataFrame, train_b
     ax_depth.scatter(train["density_kg_m3"], train["penetration_depth_m"], s=10, color="0.65",
                      label="training drops", zorder=2)
     ax_depth.scatter(test["density_kg_m3"], test["penetration_depth_m"], s=10, color="k",
-                     label="test drops (campaign)", zorder=2)
+                     label="test drops", zorder=2)
     if len(extra):
         ax_depth.scatter(extra["density_kg_m3"], extra["real_m"], s=30, marker="D",
                          facecolor="k", edgecolor="k", label="extra drops", zorder=2)
@@ -162,7 +164,7 @@ def extrapolation_figure(predictions: pd.DataFrame, drops: pd.DataFrame, train_b
         part = low[low["model"] == name].sort_values("density_kg_m3")
         ax_depth.scatter(part["density_kg_m3"], part["predicted_m"], s=12, marker=MARKERS[name],
                          facecolor="none", edgecolor=COLOURS[name], linewidths=0.8,
-                         label=f"{NAMES[name]} (trained below)", zorder=3)
+                         label=NAMES[name], zorder=3)
         ax_error.scatter(part["density_kg_m3"], part["predicted_m"] - part["real_m"], s=12,
                          marker=MARKERS[name], color=COLOURS[name], zorder=3,
                          label=f"{NAMES[name]}, trained below")
@@ -180,7 +182,7 @@ def extrapolation_figure(predictions: pd.DataFrame, drops: pd.DataFrame, train_b
         set_axis_scale(ax.yaxis, MM_PER_M)
     ax_depth.set_ylabel(f"{DPEN} (mm)")
     ax_error.set_ylabel(f"predicted $-$ real {DPEN} (mm)")
-    ax_depth.legend(loc="lower right", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2)
+    ax_depth.legend(loc="upper left", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2)
     ax_error.legend(loc="lower left", fontsize=6.2, borderaxespad=0.2, handletextpad=0.2,
                     ncol=1)
     _panel_label(ax_depth, "a")
@@ -242,7 +244,7 @@ def uncertainty_figure(bootstrap: pd.DataFrame, folds: pd.DataFrame, kfold: pd.D
     _ceiling_band(ax_curve, noise, "r2")
     ax_curve.set_xlabel("training drops")
     ax_curve.set_ylabel("test $R^2$")
-    ax_curve.legend(loc="lower right", fontsize=6.5, borderaxespad=0.2)
+    ax_curve.legend(loc="center right", fontsize=6.5, borderaxespad=0.2)
     _panel_label(ax_curve, "b")
     return fig
 

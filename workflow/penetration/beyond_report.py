@@ -15,7 +15,6 @@ Every value comes from the artifacts of workflow/rules/beyond.smk or the configu
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -25,7 +24,7 @@ import pandas as pd
 
 from .features import FEATURE_COLUMNS
 from .report import (FEATURE_MACRO, Macros, fmt_int, fmt_mm, fmt_percent, fmt_plain, fmt_r2,
-                     number_words, tex_number)
+                     tex_number)
 from .runtime import atomic_path, read_json
 
 MODELS = ("ridge", "random_forest", "kd")

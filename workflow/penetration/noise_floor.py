@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from statistics import NormalDist
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
@@ -213,15 +213,3 @@ def noise_floor(members: pd.DataFrame | None, setting: str, table: pd.DataFrame,
 def read_members(path) -> pd.DataFrame:
     return pd.read_csv(path)
 
-
-def scores_against_ceiling(model_scores: Mapping[str, Mapping[str, float]], summary: Mapping,
-                           scope: str = "test") -> dict[str, dict[str, float]]:
-    """Each model's R^2 and RMSE beside the ceiling of ``scope`` (test or dataset): the share
-    of the reachable R^2 gap the model closes is not computed; the raw pair is returned."""
-    if not summary.get("available"):
-        return {}
-    c = summary[scope]
-    return {name: {"r2": float(s["r2"]), "r2_max": c["r2_max"],
-                   "rmse_m": float(s["rmse_m"]), "rmse_floor_m": c["rmse_floor_m"],
-                   "rmse_over_floor": float(s["rmse_m"]) / c["rmse_floor_m"]}
-            for name, s in model_scores.items()}

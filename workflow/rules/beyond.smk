@@ -37,17 +37,13 @@ BEYOND_PNG = {
 }
 
 # The replicate drops (workflow/scripts/ensemble.py) are made outside `make`; the noise floor
-# uses them when the file exists and reports "not available" otherwise. Snakemake evaluates
-# the input function when it builds the DAG, so a members.csv that appears later is a new,
-# newer input and reruns the noise floor and what depends on it.
+# uses them when the file exists and reports "not available" otherwise. The check runs each
+# time Snakemake starts, so a members.csv that appears later is a new input and reruns the
+# noise floor and what depends on it.
 _members = BEYOND_CFG["noise_floor"]["members_csv"]
 ENSEMBLE_MEMBERS = f"{RESULTS}/{_members}" if _members else None
-
-
-def ensemble_members(wildcards):
-    if ENSEMBLE_MEMBERS and os.path.exists(ENSEMBLE_MEMBERS):
-        return {"members": ENSEMBLE_MEMBERS}
-    return {}
+ENSEMBLE_INPUT = ({"members": ENSEMBLE_MEMBERS}
+                  if ENSEMBLE_MEMBERS and os.path.exists(ENSEMBLE_MEMBERS) else {})
 
 
 # Settings every study shares (all from the config, so a change reruns what it touches).
@@ -203,7 +199,7 @@ rule learning_curve:
 
 rule noise_floor:
     input:
-        unpack(ensemble_members),
+        **ENSEMBLE_INPUT,
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
         kd=rules.kd_baseline.output.predictions,
@@ -287,7 +283,7 @@ rule figure_uncertainty:
 
 rule figure_noise_floor:
     input:
-        unpack(ensemble_members),
+        **ENSEMBLE_INPUT,
         noise=rules.noise_floor.output.summary,
         statistics=rules.noise_floor.output.statistics,
         bootstrap=rules.bootstrap_test.output.bootstrap,

@@ -1,6 +1,5 @@
 """Snakemake adapter of rule kd_profiles: per-drop Katsuragi-Durian fits of the trajectories
 after T_MAX, for every ell of the grid (penetration.kd.trajectory_profiles)."""
-import pandas as pd
 
 from penetration import dataset, evaluation, kd, models, trajectory
 from penetration.runtime import atomic_path, logged, read_json

@@ -16,7 +16,7 @@ with logged(snakemake.log[0]) as log:  # noqa: F821 - injected by Snakemake
                                         lambda drop_id: trajectory.read(paths[keys.loc[drop_id]]))
     fig = beyond_plots.kd_baseline_figure(pd.read_csv(i.predictions), pd.read_csv(i.comparison),
                                           examples, record["y_sup_m"],
-                                          record["windows"]["window_s"], record["post_hoc"])
+                                          record["windows"]["window_s"])
     plotting.save_figure(fig, snakemake.output.pdf, snakemake.output.png,  # noqa: F821
                          snakemake.params.dpi)  # noqa: F821
     log.info("KD baseline figure, examples at %s kg/m^3",
