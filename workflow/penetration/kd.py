@@ -36,8 +36,9 @@ model may see. The baseline therefore
    (:func:`integrate`, RK4 whose last step is shortened by bisection to end at v = 0);
    the depth there is the predicted d_pen.
 
-Only the six features at T_MAX enter a prediction; the trajectories after T_MAX are used for
-the training drops only. SI units throughout; accelerations and velocities positive downward.
+Only four of the six features enter a prediction (y, vy and the two slopes; the lateral ones
+play no part in the force law); the trajectories after T_MAX are used for the training drops
+only. SI units throughout; accelerations and velocities positive downward.
 """
 from __future__ import annotations
 
