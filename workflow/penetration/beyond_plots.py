@@ -265,7 +265,8 @@ def noise_floor_figure(members: pd.DataFrame | None, drops: pd.DataFrame, noise:
     if members is not None and len(members):
         ax_depth.scatter(members["density_kg_m3"], members["penetration_depth_m"], s=14,
                          marker="x", color="tab:red", linewidths=0.8, zorder=3,
-                         label=r"replicates ($x_0$ shifted by $\leq$1 µm)")
+                         label=r"replicates ($x_0$ shifted by $\leq$"
+                         f"{members['x0_offset_m'].abs().max() * 1e6:g} µm)")
         grouped = members.groupby("density_kg_m3")["penetration_depth_m"]
         ax_depth.errorbar(grouped.mean().index, grouped.mean(), yerr=grouped.std(ddof=1),
                           fmt="none", ecolor="tab:red", capsize=4, linewidth=1.0, zorder=4)
