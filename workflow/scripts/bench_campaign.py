@@ -75,8 +75,10 @@ def scratch_copy(results: Path, workdir: Path, config_path: Path) -> Path:
 
 
 def shipped_campaign(config: dict, results: Path, campaign_log: Path | None) -> list[str]:
-    stops = {p.parent.name[4:]: read_json(p) for p in sorted((results / "drops").glob("rho_*/stop.json"))}
-    benchmarks = {p.name[4:-4]: costs.read_benchmark(p) for p in sorted((results / "benchmarks" / "drops").glob("rho_*.tsv"))}
+    # The campaign's drops only (extra drops of other studies live beside them).
+    keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"]
+    stops = {k: read_json(results / "drops" / f"rho_{k}" / "stop.json") for k in keys}
+    benchmarks = {k: costs.read_benchmark(results / "benchmarks" / "drops" / f"rho_{k}.tsv") for k in keys}
     table = costs.drop_costs(stops, benchmarks)
     bed = read_json(results / "bed" / "bed.json")
     settle = costs.read_benchmark(results / "benchmarks" / "settle.tsv")
