@@ -54,7 +54,20 @@ def validate(config: dict) -> dict:
             lines.append(f"config key '{_key_path(error)}': {error.message}{hint}")
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
     check_consistency(config)
+    normalise_execution_keys(config)
     return config
+
+
+def normalise_execution_keys(config: dict) -> None:
+    """Drop liggghts.mpi_ranks = 1 and the then unused liggghts.mpirun, in place.
+
+    One rank is the plain serial run: written out or absent, it must give the same simulation
+    params (Snakemake reruns a rule whose params changed), so the shipped drops stay current.
+    """
+    settings = config.get("liggghts", {})
+    if settings.get("mpi_ranks", 1) == 1:
+        settings.pop("mpi_ranks", None)
+        settings.pop("mpirun", None)
 
 
 def load_config(path: str | Path, overrides: dict | None = None) -> dict:

@@ -180,22 +180,68 @@ def _snapshot_decks(deck: Path, variables: dict[str, object], workdir: Path) -> 
     return copies[Path(deck)], {k: copies.get(v, v) if isinstance(v, Path) else v for k, v in variables.items()}
 
 
-def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path: Path,
-             workdir: Path) -> RunResult:
-    """Run one deck serially; raise LiggghtsError with LIGGGHTS's last ERROR line on failure.
+def mpi_ranks(config: dict) -> int:
+    """liggghts.mpi_ranks, 1 (a plain serial run) when the key is absent."""
+    return int(config.get("liggghts", {}).get("mpi_ranks", 1))
 
+
+def launch(config: dict) -> tuple[list[str], dict[str, object]]:
+    """Command prefix and extra deck variables for liggghts.mpi_ranks ranks.
+
+    One rank is exactly the plain serial command and deck (px defaults to 1 in the decks), so
+    results stay bit-identical to those of a serial run. N > 1 runs `mpirun -np N` with the box
+    split into N slabs in x (processors N 1 1); the numbers then differ by round-off.
+    """
+    settings = config.get("liggghts", {})
+    executable = settings.get("executable", "liggghts")
+    ranks = mpi_ranks(config)
+    if ranks == 1:
+        return [executable], {}
+    mpirun = settings.get("mpirun", "mpirun")
+    if shutil.which(mpirun) is None:
+        raise LiggghtsError(f"config key 'liggghts.mpirun': MPI launcher {mpirun!r} not found, needed for "
+                            f"liggghts.mpi_ranks = {ranks} (Debian's openmpi-bin installs mpirun)")
+    return [mpirun, "-np", str(ranks), executable], {"px": ranks}
+
+
+def _child_environment(serial: bool) -> dict[str, str]:
+    env = dict(os.environ)
+    if serial:
+        # A serial LIGGGHTS is a singleton MPI process. Inside an `srun` step (how the Slurm
+        # executor runs a job) Open MPI takes it for a direct launch and aborts in MPI_Init
+        # unless Slurm's PMI is set up; it needs nothing from Slurm, so it gets none of it.
+        env = {k: v for k, v in env.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
+    elif os.geteuid() == 0:
+        # Open MPI's mpirun refuses root without these (the CI and this sandbox run as root).
+        env |= {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+    return env
+
+
+def _last_message(screen_text: str) -> str:
+    """Last line of screen output that says something (mpirun closes its messages with dashes)."""
+    lines = [line.strip() for line in screen_text.splitlines() if line.strip().strip("-")]
+    return lines[-1] if lines else "(no output)"
+
+
+def run_deck(executable: str | list[str], deck: Path, variables: dict[str, object], log_path: Path,
+             workdir: Path) -> RunResult:
+    """Run one deck; raise LiggghtsError with LIGGGHTS's last ERROR line on failure.
+
+    executable: the LIGGGHTS binary, or a whole launch command (see `launch`).
     Arguments go to LIGGGHTS as a list (no shell), so no config value is ever parsed by a shell.
     """
-    if shutil.which(executable) is None:
-        raise LiggghtsError(f"LIGGGHTS executable {executable!r} not found (install Debian's 'liggghts')")
+    command = [executable] if isinstance(executable, str) else list(executable)
+    if shutil.which(command[-1]) is None:
+        raise LiggghtsError(f"LIGGGHTS executable {command[-1]!r} not found (install Debian's 'liggghts')")
     deck, variables = _snapshot_decks(deck, variables, workdir)
-    args = deck_command(executable, deck, variables, log_path)
+    args = deck_command(command, deck, variables, log_path)
     screen_path = log_path.with_suffix(log_path.suffix + ".screen")
     start = time.perf_counter()
     # stdbuf keeps the error text when LIGGGHTS aborts through MPI with stdout on a file.
     stdbuf = ["stdbuf", "-o0", "-e0"] if shutil.which("stdbuf") else []
     with open(screen_path, "w") as screen, _terminate_raises():
         process = subprocess.Popen(stdbuf + args, cwd=workdir, stdout=screen, stderr=subprocess.STDOUT,
+                                   env=_child_environment(serial=len(command) == 1),
                                    start_new_session=True, preexec_fn=_die_with_parent)
         try:
             returncode = _wait_reporting_progress(process, log_path, start)
@@ -209,7 +255,7 @@ def run_deck(executable: str, deck: Path, variables: dict[str, object], log_path
     screen_text = screen_path.read_text(errors="replace")
     error = dumps.last_error(log_text) or dumps.last_error(screen_text)
     if returncode != 0 or error:
-        detail = error or (screen_text.strip().splitlines() or ["(no output)"])[-1]
+        detail = error or _last_message(screen_text)
         raise LiggghtsError(f"LIGGGHTS failed on {deck.name} (exit code {returncode}): {detail}; see {log_path}")
     return RunResult(log_text=log_text, wall_time_s=wall)
 
@@ -277,6 +323,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
     with tempfile.TemporaryDirectory(prefix=".settle-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         (tmp / "size_classes.in").write_text(size_classes_deck(bed))
+        command, mpi_variables = launch(config)
         variables = common_variables(config) | {
             "box_y": bed["box_y_m"],
             "box_z_half": bed["box_z_half_m"],
@@ -293,8 +340,8 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "ke_rest": bed["ke_threshold_rest_J"],
             "restart_file": tmp / "bed.restart",
             "snapshot_file": tmp / "grains.dump",
-        }
-        result = run_deck(config["liggghts"]["executable"], DECKS_DIR / "in.settle", variables,
+        } | mpi_variables
+        result = run_deck(command, DECKS_DIR / "in.settle", variables,
                           Path(log_path).resolve(), tmp)
         found = dict(dumps.markers(result.log_text))
         if "SETTLE_CAP_REACHED" in found:
@@ -396,9 +443,10 @@ def drop_variables(config: dict, density_kg_m3: float, restart: Path, bed_meta: 
     }
 
 
-def deck_command(executable: str, deck: Path, variables: dict[str, object], log_path: Path) -> list[str]:
-    """The LIGGGHTS argument list (no shell) of one deck run."""
-    args = [executable, "-in", str(deck), "-log", str(log_path)]
+def deck_command(executable: str | list[str], deck: Path, variables: dict[str, object], log_path: Path) -> list[str]:
+    """The LIGGGHTS argument list (no shell) of one deck run; executable may be a whole launch
+    command (`mpirun -np N liggghts`, see launch)."""
+    args = ([executable] if isinstance(executable, str) else list(executable)) + ["-in", str(deck), "-log", str(log_path)]
     for name, value in variables.items():
         args += ["-var", name, str(value)]
     return args
@@ -423,8 +471,9 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
-        variables = drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp)
-        result = run_deck(config["liggghts"]["executable"], DECKS_DIR / "in.drop", variables,
+        command, mpi_variables = launch(config)
+        variables = drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp) | mpi_variables
+        result = run_deck(command, DECKS_DIR / "in.drop", variables,
                           Path(log_path).resolve(), tmp)
         intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
         stop = _marker(result.log_text, "DROP_STOP", log_path)

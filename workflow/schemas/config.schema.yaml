@@ -22,6 +22,16 @@ properties:
         default: liggghts
         pattern: "^[A-Za-z0-9_./-]+$"
         description: LIGGGHTS binary (Debian's package installs /usr/bin/liggghts)
+      # No schema defaults for the two MPI keys: defaults would enter the simulation rules'
+      # params (rerun triggers) and rerun every shipped drop; absent means a serial run.
+      mpi_ranks:
+        type: integer
+        minimum: 1
+        description: "MPI ranks of each LIGGGHTS run (settle and drops): 1 (or absent) runs the plain serial command; N > 1 runs `mpirun -np N` with the box split into N slabs in x (processors N 1 1), results then differ from serial ones by round-off"
+      mpirun:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]+$"
+        description: "MPI launcher used when mpi_ranks > 1 (absent: mpirun, from Debian's openmpi-bin); called as `MPIRUN -np N liggghts ...`"
   bed:
     type: object
     additionalProperties: false
