@@ -11,6 +11,7 @@ sys.path.insert(0, str(PACKAGE_PARENT))
 os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PACKAGE_PARENT), os.environ.get("PYTHONPATH")]))
 
 from penetration.campaign import DENSITY_KEY_PATTERN, campaign_table
+from penetration.cluster import simulation_resources
 from penetration.config import check_consistency, normalise_execution_keys
 
 validate(config, schema="../schemas/config.schema.yaml")

@@ -11,6 +11,10 @@ rule parse_trajectory:
         output_interval_s=config["simulation"]["output_interval_s"],
     log:
         f"{RESULTS}/logs/parse/rho_{{density_key}}.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
     script:
         "../scripts/parse_trajectory.py"
 
@@ -31,5 +35,9 @@ rule build_dataset:
         settings=config_sections("features", "simulation", "drop"),
     log:
         f"{RESULTS}/logs/build_dataset.log",
+    resources:
+        runtime=30,
+        mem_mb=4000,
+        cpus_per_task=1,
     script:
         "../scripts/build_dataset.py"

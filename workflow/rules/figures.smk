@@ -20,6 +20,8 @@ FIGURE_NAMES = [
 FIGURE_FILES = [f"{FIGURES}/{name}.{ext}" for name in FIGURE_NAMES for ext in ("pdf", "png")]
 FIGURE_PDFS = [f"{FIGURES}/{name}.pdf" for name in FIGURE_NAMES]
 FIGURE_DPI = config["figures"]["dpi"]
+# Cluster resources of every figure job (seconds of one CPU each).
+FIGURE_RESOURCES = dict(runtime=15, mem_mb=2000, cpus_per_task=1)
 # The drop the schematic draws: figures.schematic_density is "max", "min" or a density.
 SCHEMATIC_KEY = pick_density_key(DENSITY_KEYS, config["figures"].get("schematic_density", "max"))
 # Feature windows as the symbols of the figures need them.
@@ -53,6 +55,8 @@ rule figure_schematic:
     params:
         snapshot_time_s=config["drop"]["snapshot_time_s"],
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/schematic.log",
     script:
@@ -69,6 +73,8 @@ rule figure_correlation:
         png=FIGURE_PNG["correlation"],
     params:
         **WINDOW_PARAMS,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/correlation.log",
     script:
@@ -85,6 +91,8 @@ rule figure_features_vs_penetration:
         png=FIGURE_PNG["features_vs_penetration"],
     params:
         **WINDOW_PARAMS,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/features_vs_penetration.log",
     script:
@@ -101,6 +109,8 @@ rule figure_predicted_vs_real:
         png=FIGURE_PNG["predicted_vs_real"],
     params:
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/predicted_vs_real.log",
     script:
@@ -116,6 +126,8 @@ rule figure_residuals:
         png=FIGURE_PNG["residuals"],
     params:
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/residuals.log",
     script:
@@ -132,6 +144,8 @@ rule figure_distributions:
         png=FIGURE_PNG["distributions"],
     params:
         **WINDOW_PARAMS,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/distributions.log",
     script:
@@ -149,6 +163,8 @@ rule figure_window_sweep:
     params:
         window_s=config["features"]["main_window_s"],
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/window_sweep.log",
     script:
@@ -168,6 +184,8 @@ rule figure_trajectories:
     params:
         window_s=config["features"]["main_window_s"],
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/trajectories.log",
     script:

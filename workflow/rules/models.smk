@@ -53,6 +53,10 @@ rule fit_models:
         window_s=models_window_s,
         subset_modes=models_subset_modes,
     threads: config["models"]["n_jobs"]
+    resources:
+        runtime=120,
+        mem_mb=4000,
+        cpus_per_task=config["models"]["n_jobs"],
     log:
         f"{RESULTS}/logs/models/window_{{window_ms}}ms.log",
     script:

@@ -34,6 +34,10 @@ rule tex_inputs:
                                  "features", "models", "figures"),
     log:
         f"{RESULTS}/logs/figures/tex_inputs.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
     script:
         "../scripts/tex_inputs.py"
 
@@ -66,6 +70,10 @@ rule report:
         build_dir=REPORT_DIR,
     log:
         f"{RESULTS}/logs/figures/report.log",
+    resources:
+        runtime=20,
+        mem_mb=2000,
+        cpus_per_task=1,
     shell:
         # latexmk -cd runs pdflatex in the build directory, so \input{generated/...} and
         # \graphicspath{{../figures/}} resolve there; -g forces a run (Snakemake decided one is

@@ -12,6 +12,10 @@ rule sample_densities:
         f"{RESULTS}/logs/sample_densities.log",
     input:
         code=package_files("campaign", "runtime"),
+    resources:
+        runtime=5,
+        mem_mb=500,
+        cpus_per_task=1,
     script:
         "../scripts/sample_densities.py"
 
@@ -34,8 +38,7 @@ rule settle_bed:
     benchmark:
         f"{RESULTS}/benchmarks/settle.tsv"
     resources:
-        runtime=30,
-        mem_mb=1000,
+        **simulation_resources(config, "settle"),
     script:
         "../scripts/settle_bed.py"
 
@@ -62,8 +65,7 @@ rule drop:
     benchmark:
         f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv"
     resources:
-        runtime=90,
-        mem_mb=1000,
+        **simulation_resources(config, "drop"),
     script:
         "../scripts/run_drop.py"
 
