@@ -67,7 +67,8 @@ class LocalSlurm:
         self.munge_socket = self.root / "munge" / "munge.socket"
         self.db_socket = self.root / "mysql" / "mysqld.sock"
         self.ports = {name: _free_port() for name in ("mysql", "slurmdbd", "slurmctld", "slurmd")}
-        path = os.pathsep.join([os.environ.get("PATH", ""), "/usr/sbin", "/sbin"])
+        self.bin = self.root / "bin"
+        path = os.pathsep.join([str(self.bin), os.environ.get("PATH", ""), "/usr/sbin", "/sbin"])
         # Every Slurm command (and the jobs, which inherit it) finds this cluster through SLURM_CONF.
         self.env = os.environ | {"SLURM_CONF": str(self.conf), "PATH": path}
         for name in list(self.env):
@@ -191,11 +192,27 @@ class LocalSlurm:
             f"NodeName={NODE} NodeAddr=127.0.0.1 CPUs={self.cpus} RealMemory={memory_mb} State=UNKNOWN\n"
             f"PartitionName={PARTITION} Nodes={NODE} Default=YES MaxTime=INFINITE State=UP\n")
 
+    def _srun_shim(self) -> None:
+        """srun that finds this cluster's slurm.conf even without SLURM_CONF.
+
+        In each job, snakemake-executor-plugin-slurm-jobstep runs the rule through a nested
+        `srun` and first drops every SLURM_* variable except the job's identity, SLURM_CONF
+        included. Real clusters keep slurm.conf in /etc/slurm or run configless, where srun finds
+        it anyway; this one keeps it in a temporary folder, so srun gets the path back here.
+        (Configless does not serve: slurmd would need the munge socket before it has the config.)
+        """
+        srun = shutil.which("srun", path=os.environ.get("PATH", "") + os.pathsep + "/usr/bin")
+        self.bin.mkdir()
+        shim = self.bin / "srun"
+        shim.write_text(f'#!/bin/sh\nSLURM_CONF="${{SLURM_CONF:-{self.conf}}}" exec {srun} "$@"\n')
+        shim.chmod(0o755)
+
     def start(self) -> "LocalSlurm":
         self.root.mkdir(parents=True, exist_ok=True)
         self.root.chmod(0o700)
         self.etc.mkdir()
         self.log_dir.mkdir()
+        self._srun_shim()
         try:
             self._munge()
             password = self._mariadb()
