@@ -7,7 +7,6 @@ import json
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -77,13 +76,8 @@ def test_a_bad_config_fails_before_any_job(tmp_path):
     assert not (tmp_path / "work" / "results").exists()
 
 
-@pytest.fixture(scope="module")
-def reduced_run(tmp_path_factory):
-    if shutil.which("liggghts") is None:
-        pytest.fail("liggghts is not installed: run `make setup`")
-    workdir = tmp_path_factory.mktemp("reduced")
-    snakemake(workdir, "-j2")
-    return workdir, load_config(REDUCED)
+# reduced_run (the real reduced-bed run every e2e test reads) is in conftest.py: the Slurm and
+# MPI tests in test_scale_out.py compare against the same run.
 
 
 def results(workdir, config):
