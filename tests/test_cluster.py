@@ -63,17 +63,21 @@ def test_a_missing_mpi_launcher_is_reported_with_its_key():
         liggghts.launch(config)
 
 
-def test_serial_runs_get_no_slurm_variables_and_mpi_runs_keep_them(monkeypatch):
+def test_liggghts_and_mpirun_get_no_slurm_variables(monkeypatch):
     monkeypatch.setenv("SLURM_STEP_ID", "0")
     monkeypatch.setenv("SLURM_JOB_ID", "42")
+    monkeypatch.setenv("PMIX_RANK", "0")
     monkeypatch.setenv("HOME_MARKER", "kept")
-    serial = liggghts._child_environment(serial=True)
-    assert not any(name.startswith("SLURM_") for name in serial)
-    assert serial["HOME_MARKER"] == "kept"
-    parallel = liggghts._child_environment(serial=False)
-    assert parallel["SLURM_JOB_ID"] == "42"  # mpirun reads its slots from the allocation
+    for mpi in (False, True):
+        env = liggghts._child_environment(mpi=mpi)
+        assert not any(name.startswith(("SLURM_", "PMIX_")) for name in env)
+        assert env["HOME_MARKER"] == "kept"
+    parallel = liggghts._child_environment(mpi=True)
+    assert parallel["OMPI_MCA_hwloc_base_binding_policy"] == "none"
     if os.geteuid() == 0:
         assert parallel["OMPI_ALLOW_RUN_AS_ROOT"] == "1"
+    monkeypatch.setenv("OMPI_MCA_hwloc_base_binding_policy", "core")
+    assert liggghts._child_environment(mpi=True)["OMPI_MCA_hwloc_base_binding_policy"] == "core"
 
 
 def test_mpirun_messages_are_reported_without_their_dash_frames():
@@ -99,7 +103,7 @@ def test_simulation_runtime_covers_the_safety_cap_and_grows_with_the_bed():
 def test_mpi_jobs_ask_for_one_task_per_rank_and_less_time():
     serial = cluster.simulation_resources(validate(copy.deepcopy(DEFAULT)), "drop")
     four = cluster.simulation_resources(validate(with_liggghts(mpi_ranks=4)), "drop")
-    assert four["tasks"] == 4 and four["mpi"] == "mpirun" and four["cpus_per_task"] == 1
+    assert four["tasks"] == 4 and four["nodes"] == 1 and four["mpi"] == "mpirun" and four["cpus_per_task"] == 1
     assert four["runtime"] < serial["runtime"]
 
 
@@ -130,7 +134,8 @@ def test_the_drop_rule_declares_mpi_tasks_for_mpi_ranks(tmp_path):
                      "--configfile", str(REPO / "config.yaml"), str(two))
     assert result.returncode == 0, result.stderr[-2000:]
     drop_block = result.stdout.split("rule drop:")[1].split("\n\n")[0]
-    assert "tasks=2" in drop_block and "mpi=mpirun" in drop_block and "cpus_per_task=1" in drop_block
+    for resource in ("tasks=2", "nodes=1", "mpi=mpirun", "cpus_per_task=1"):
+        assert resource in drop_block, drop_block
 
 
 def test_the_slurm_profile_leaves_only_site_settings_to_the_user():

@@ -29,9 +29,9 @@ def simulation_resources(config: dict, stage: str) -> dict[str, object]:
 
     runtime (min) covers the stage's safety cap (bed.max_settle_time_s, or drop.max_blocks
     blocks), so Slurm never ends a run that the workflow would let finish. With
-    liggghts.mpi_ranks = N > 1 the job asks for N tasks of one CPU and is marked as an MPI
-    job (resource `mpi`), so the Slurm executor runs it in the allocation itself, where
-    `mpirun -np N` finds N slots, rather than inside a one-task `srun`.
+    liggghts.mpi_ranks = N > 1 the job asks for N tasks of one CPU on one node and is marked as
+    an MPI job (resource `mpi`), so the Slurm executor runs it in the allocation itself rather
+    than inside a one-task `srun`, and `mpirun -np N` starts the N ranks on that node.
     """
     if stage not in ("settle", "drop"):
         raise ValueError(f"stage must be 'settle' or 'drop', not {stage!r}")
@@ -50,5 +50,6 @@ def simulation_resources(config: dict, stage: str) -> dict[str, object]:
         "cpus_per_task": 1,
     }
     if ranks > 1:
-        resources |= {"mpi": settings.get("mpirun", "mpirun"), "tasks": ranks}
+        # One node: mpirun starts every rank on the node it runs on (see liggghts._child_environment).
+        resources |= {"mpi": settings.get("mpirun", "mpirun"), "tasks": ranks, "nodes": 1}
     return resources

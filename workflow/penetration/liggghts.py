@@ -204,16 +204,23 @@ def launch(config: dict) -> tuple[list[str], dict[str, object]]:
     return [mpirun, "-np", str(ranks), executable], {"px": ranks}
 
 
-def _child_environment(serial: bool) -> dict[str, str]:
-    env = dict(os.environ)
-    if serial:
-        # A serial LIGGGHTS is a singleton MPI process. Inside an `srun` step (how the Slurm
-        # executor runs a job) Open MPI takes it for a direct launch and aborts in MPI_Init
-        # unless Slurm's PMI is set up; it needs nothing from Slurm, so it gets none of it.
-        env = {k: v for k, v in env.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
-    elif os.geteuid() == 0:
+def _child_environment(mpi: bool) -> dict[str, str]:
+    """Environment of LIGGGHTS (or of mpirun): ours, less Slurm's and PMI's variables.
+
+    Serial: LIGGGHTS is a singleton MPI process; inside an `srun` step (how the Slurm executor
+    runs a job) Open MPI takes it for a direct launch and aborts in MPI_Init unless Slurm's PMI
+    is set up. MPI: the Slurm executor keeps only the job's identity variables, and mpirun,
+    seeing SLURM_JOB_ID without SLURM_NODELIST, aborts; without any it starts the ranks on
+    this node, the node the job was given (the rules ask for one node; see cluster.py).
+    """
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
+    if mpi:
         # Open MPI's mpirun refuses root without these (the CI and this sandbox run as root).
-        env |= {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+        if os.geteuid() == 0:
+            env |= {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+        # Each mpirun would bind its ranks to cores 0..N-1, so two runs side by side would share
+        # cores and leave the rest idle; a site that wants binding sets the variable itself.
+        env.setdefault("OMPI_MCA_hwloc_base_binding_policy", "none")
     return env
 
 
@@ -241,7 +248,7 @@ def run_deck(executable: str | list[str], deck: Path, variables: dict[str, objec
     stdbuf = ["stdbuf", "-o0", "-e0"] if shutil.which("stdbuf") else []
     with open(screen_path, "w") as screen, _terminate_raises():
         process = subprocess.Popen(stdbuf + args, cwd=workdir, stdout=screen, stderr=subprocess.STDOUT,
-                                   env=_child_environment(serial=len(command) == 1),
+                                   env=_child_environment(mpi=len(command) > 1),
                                    start_new_session=True, preexec_fn=_die_with_parent)
         try:
             returncode = _wait_reporting_progress(process, log_path, start)
