@@ -8,7 +8,7 @@ CONFIG ?= config.yaml
 REDUCED := config/reduced.yaml
 APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
                 texlive-fonts-recommended poppler-utils coreutils procps \
-                slurmctld slurmd slurm-client slurmdbd munge mariadb-server
+                openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
 .PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt verify bench
