@@ -74,6 +74,7 @@ def test_liggghts_and_mpirun_get_no_slurm_variables(monkeypatch):
         assert env["HOME_MARKER"] == "kept"
     parallel = liggghts._child_environment(mpi=True)
     assert parallel["OMPI_MCA_hwloc_base_binding_policy"] == "none"
+    assert parallel["OMPI_MCA_mpi_yield_when_idle"] == "1"
     if os.geteuid() == 0:
         assert parallel["OMPI_ALLOW_RUN_AS_ROOT"] == "1"
     monkeypatch.setenv("OMPI_MCA_hwloc_base_binding_policy", "core")

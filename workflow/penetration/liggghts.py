@@ -221,6 +221,10 @@ def _child_environment(mpi: bool) -> dict[str, str]:
         # Each mpirun would bind its ranks to cores 0..N-1, so two runs side by side would share
         # cores and leave the rest idle; a site that wants binding sets the variable itself.
         env.setdefault("OMPI_MCA_hwloc_base_binding_policy", "none")
+        # Ranks that spin while waiting for each other stall when the cores are shared (another
+        # run, -j2 with 2 ranks on 2 cores): on this 2-core machine under a load of 6, 2 ranks
+        # took 4.9x the serial wall time per step, 1.4x with yielding. Free cores lose nothing.
+        env.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
     return env
 
 
