@@ -260,8 +260,10 @@ if __name__ == "__main__":
     root = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/slurm-local")
     if root.exists():
         sys.exit(f"{root} exists; give a new folder")
+    # Ctrl-C or kill: either way the daemons are stopped on the way out.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     with LocalSlurm(root) as cluster:
-        print(f"export SLURM_CONF={cluster.conf} PATH=$PATH:/usr/sbin\n"
+        print(f"export SLURM_CONF={cluster.conf} PATH={cluster.bin}:$PATH:/usr/sbin\n"
               f"partition {PARTITION}, account {ACCOUNT}; Ctrl-C stops the cluster", flush=True)
         try:
             signal.pause()
