@@ -208,5 +208,7 @@ rule figure_drop_costs:
         dpi=FIGURE_DPI,
     log:
         f"{FIGURE_LOGS}/drop_costs.log",
+    resources:
+        **FIGURE_RESOURCES,
     script:
         "../scripts/fig_drop_costs.py"

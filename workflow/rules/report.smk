@@ -51,6 +51,10 @@ rule tex_costs:
         tex=f"{REPORT_DIR}/generated/costs.tex",
     log:
         f"{RESULTS}/logs/figures/tex_costs.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
     script:
         "../scripts/tex_costs.py"
 

@@ -90,5 +90,9 @@ rule campaign_costs:
         timestep_s=config["simulation"]["drop_timestep_s"] or config["simulation"]["timestep_s"],
     log:
         f"{RESULTS}/logs/campaign_costs.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
     script:
         "../scripts/collect_costs.py"
