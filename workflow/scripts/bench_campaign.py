@@ -33,7 +33,7 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration import costs, liggghts  # noqa: E402
-from penetration.config import load_config  # noqa: E402
+from penetration.config import load_config, load_schema  # noqa: E402
 from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -162,7 +162,8 @@ def scaling(config_path: Path, beds: list[tuple[Path, Path]], ranks: list[int]) 
             config = load_config(bed_config)
             config["drop"]["max_blocks"] = 1
             if n > 1:
-                if "mpi_ranks" not in config["liggghts"]:
+                # mpi_ranks has no schema default (absent = serial): ask the schema, not the config.
+                if "mpi_ranks" not in load_schema()["properties"]["liggghts"]["properties"]:
                     lines.append(f"  {meta['grain_count']} grains, {n} ranks: liggghts.mpi_ranks not supported here")
                     continue
                 config["liggghts"]["mpi_ranks"] = n
