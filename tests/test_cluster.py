@@ -101,6 +101,14 @@ def test_simulation_runtime_covers_the_safety_cap_and_grows_with_the_bed():
     assert settle["runtime"] >= 3.0 / 1e-6 * 2700 / cluster.ATOM_STEPS_PER_S / 60
 
 
+def test_a_coarser_drop_time_step_asks_for_less_time():
+    fine = cluster.simulation_resources(validate(copy.deepcopy(DEFAULT)), "drop")
+    config = copy.deepcopy(DEFAULT)
+    config["simulation"]["drop_timestep_s"] = 2 * config["simulation"]["timestep_s"]
+    coarse = cluster.simulation_resources(validate(config), "drop")
+    assert coarse["runtime"] - cluster.OVERHEAD_MIN == pytest.approx((fine["runtime"] - cluster.OVERHEAD_MIN) / 2, abs=1)
+
+
 def test_mpi_jobs_ask_for_one_task_per_rank_and_less_time():
     serial = cluster.simulation_resources(validate(copy.deepcopy(DEFAULT)), "drop")
     four = cluster.simulation_resources(validate(with_liggghts(mpi_ranks=4)), "drop")

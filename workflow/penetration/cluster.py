@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from .steps import step_counts
+from .steps import drop_stage, step_counts
 
 # Throughput of one LIGGGHTS rank, kept conservative: this 2-core machine does 6.6e6
 # atom-steps/s on the full bed; a cluster core may be slower or shared.
@@ -35,7 +35,8 @@ def simulation_resources(config: dict, stage: str) -> dict[str, object]:
     """
     if stage not in ("settle", "drop"):
         raise ValueError(f"stage must be 'settle' or 'drop', not {stage!r}")
-    counts = step_counts(config)
+    # The drops count their steps at their own time step (simulation.drop_timestep_s).
+    counts = step_counts(drop_stage(config) if stage == "drop" else config)
     grains = config["bed"]["grain_count"]
     if stage == "settle":
         steps, atoms = counts["settle_check_steps"] * counts["settle_max_checks"], grains
