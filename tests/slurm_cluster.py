@@ -208,6 +208,9 @@ class LocalSlurm:
         shim.chmod(0o755)
 
     def start(self) -> "LocalSlurm":
+        if os.geteuid() != 0:
+            # slurmd starts every job as its user; here all daemons and jobs run as root.
+            raise ClusterError("the local Slurm cluster needs root (CI and `make test` run as root here)")
         self.root.mkdir(parents=True, exist_ok=True)
         self.root.chmod(0o700)
         self.etc.mkdir()
