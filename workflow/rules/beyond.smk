@@ -15,6 +15,8 @@ from penetration.campaign import density_key
 BEYOND = f"{RESULTS}/beyond"
 BEYOND_LOGS = f"{RESULTS}/logs/beyond"
 BEYOND_CFG = config["beyond"]
+# Cluster resources of each analysis job (the heaviest, learning_curve, takes ~30 s here).
+BEYOND_RESOURCES = dict(runtime=30, mem_mb=4000, cpus_per_task=1)
 MAIN_MODELS_DIR = f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms"
 EXTRA_KEYS = [density_key(float(rho)) for rho in BEYOND_CFG["extrapolation"]["densities_kg_m3"]]
 _overlap = sorted(set(EXTRA_KEYS) & set(DENSITY_KEYS))
@@ -62,6 +64,8 @@ rule kd_profiles:
         profiles=f"{BEYOND}/kd/profiles.csv",
     params:
         settings=config_sections("features", "simulation", "drop", "beyond"),
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/kd_profiles.log",
     benchmark:
@@ -85,6 +89,8 @@ rule kd_baseline:
         comparison=f"{BEYOND}/kd/comparison.csv",
     params:
         settings=BEYOND_SETTINGS,
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/kd_baseline.log",
     benchmark:
@@ -106,6 +112,8 @@ rule extrapolation_dataset:
     params:
         settings=config_sections("features", "simulation", "drop"),
         densities_kg_m3=BEYOND_CFG["extrapolation"]["densities_kg_m3"],
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/extrapolation_dataset.log",
     benchmark:
@@ -130,6 +138,8 @@ rule extrapolation:
         details=f"{BEYOND}/extrapolation/details.json",
     params:
         settings=BEYOND_SETTINGS,
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/extrapolation.log",
     benchmark:
@@ -146,6 +156,8 @@ rule bootstrap_test:
         bootstrap=f"{BEYOND}/uncertainty/bootstrap.csv",
     params:
         uncertainty=canonical(BEYOND_CFG["uncertainty"]),
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/bootstrap_test.log",
     benchmark:
@@ -168,6 +180,8 @@ rule repeated_kfold:
         summary=f"{BEYOND}/uncertainty/kfold_summary.csv",
     params:
         settings=BEYOND_SETTINGS,
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/repeated_kfold.log",
     benchmark:
@@ -189,6 +203,8 @@ rule learning_curve:
         summary=f"{BEYOND}/uncertainty/learning_curve_summary.csv",
     params:
         settings=BEYOND_SETTINGS,
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/learning_curve.log",
     benchmark:
@@ -210,6 +226,8 @@ rule noise_floor:
     params:
         settings=BEYOND_SETTINGS,
         members_path=ENSEMBLE_MEMBERS or "",
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{BEYOND_LOGS}/noise_floor.log",
     benchmark:
@@ -236,6 +254,8 @@ rule figure_kd_baseline:
     params:
         dpi=FIGURE_DPI,
         window_s=config["features"]["main_window_s"],
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/kd_baseline.log",
     script:
@@ -255,6 +275,8 @@ rule figure_extrapolation:
         png=BEYOND_PNG["extrapolation"],
     params:
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/extrapolation.log",
     script:
@@ -275,6 +297,8 @@ rule figure_uncertainty:
         png=BEYOND_PNG["uncertainty"],
     params:
         dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/uncertainty.log",
     script:
@@ -297,6 +321,8 @@ rule figure_noise_floor:
     params:
         dpi=FIGURE_DPI,
         setting=BEYOND_CFG["noise_floor"]["reference_setting"],
+    resources:
+        **FIGURE_RESOURCES,
     log:
         f"{FIGURE_LOGS}/noise_floor.log",
     script:
@@ -322,6 +348,8 @@ rule beyond_tex_inputs:
         **{name: f"{RESULTS}/report/generated/{name}.tex" for name in BEYOND_TEX_NAMES},
     params:
         settings=BEYOND_SETTINGS,
+    resources:
+        **BEYOND_RESOURCES,
     log:
         f"{FIGURE_LOGS}/beyond_tex_inputs.log",
     script:
