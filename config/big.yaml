@@ -1,6 +1,7 @@
 # Big bed: ten times the grains of the paper's bed (27 000), the box scaled by sqrt(10) in both
 # directions (0.316 m wide, the settled bed ~0.33 m deep instead of 0.10 x 0.106 m). Same grains,
-# material, intruder, drops, features and models as config.yaml, so only the bed size differs:
+# material, intruder, drops, features, models and Beyond-the-paper settings as config.yaml
+# (without the noise floor: no replicate drops of this bed), so only the bed size differs:
 # the side walls move from 5 to 16 intruder radii away, and the bottom from ~3 to ~27 radii
 # below the deepest penetration (65 mm). Scaling only the width (1 m x 0.106 m) would keep the
 # paper's bottom effect and spend most of the work on grains the intruder never moves.
@@ -94,3 +95,31 @@ models:
 figures:
   dpi: 150
   schematic_density: max
+
+beyond:
+  kd:
+    # Katsuragi-Durian bed constant ell = k/c (m/s^2): log-spaced grid searched on the
+    # training drops' full trajectories.
+    ell_grid_m_s2: {min: 2.0, max: 40.0, count: 25}
+    profile_step_s: 1.0e-3
+    integration_step_s: 5.0e-4
+    max_time_s: 2.0
+    deceleration_features: [ay_early_m_s2, ay_late_m_s2]
+  extrapolation:
+    # Train on the campaign drops below this density, test on those at or above it.
+    train_below_kg_m3: 30.0
+    # Extra drops outside the campaign's range, used only as an extrapolation test set (never
+    # in the campaign table, its split or the models of the paper reproduction).
+    densities_kg_m3: [50.0, 55.0, 60.0]
+  uncertainty:
+    seed: 20260109
+    confidence: 0.95
+    bootstrap_resamples: 1000
+    kfold_repeats: 10
+    kfold_splits: 5
+    learning_curve_sizes: [20, 30, 40, 50, 60, 70, 80]
+    # Learning-curve splits: the first repeats of the repeated K-fold (x kfold_splits folds).
+    learning_curve_repeats: 2
+  noise_floor:
+    # No replicate drops of the big bed have been run (workflow/scripts/ensemble.py makes them).
+    members_csv: null
