@@ -13,9 +13,8 @@ results_dir: results/big
 
 liggghts:
   executable: liggghts
-  # Each run on 2 ranks, the box split into 2 slabs in x: ~1.8x faster than serial on free
-  # cores (inferred from CPU time; README). More cores per node: raise it; results change by
-  # round-off, so every run reruns.
+  # Each run on 2 ranks, the box split into 2 slabs in x: 1.85x faster than serial (README).
+  # More cores per node: raise it; results change by round-off, so every run reruns.
   mpi_ranks: 2
   mpirun: mpirun
 
