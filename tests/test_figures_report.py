@@ -67,6 +67,11 @@ def _draw_all_figures(root: Path, config: dict) -> dict[str, tuple[Path, Path]]:
              for row in drops.itertuples()], bed["y_sup_m"], contact, window),
     }
     figures["drop_costs"] = lambda: plotting.drop_costs_figure(_costs(root, config)[0])
+    return _save_figures(root, config, figures)
+
+
+def _save_figures(root: Path, config: dict, figures: dict) -> dict[str, tuple[Path, Path]]:
+    """Draw and save each figure as the rules do: figures/<name>.{pdf,png}."""
     paths = {}
     for name, draw in figures.items():
         pdf, png = root / "figures" / f"{name}.pdf", root / "figures" / f"{name}.png"
@@ -132,12 +137,7 @@ def _draw_beyond_figures(root: Path, config: dict, paths: dict) -> dict[str, tup
         "noise_floor": lambda: beyond_plots.noise_floor_figure(
             members, drops, noise, pd.read_csv(paths["bootstrap"]), pd.read_csv(paths["kfold"])),
     }
-    out = {}
-    for name, draw in figures.items():
-        pdf, png = root / "figures" / f"{name}.pdf", root / "figures" / f"{name}.png"
-        plotting.save_figure(draw(), pdf, png, dpi=config["figures"]["dpi"])
-        out[name] = (pdf, png)
-    return out
+    return _save_figures(root, config, figures)
 
 
 def _write_beyond_tex(root: Path, config: dict, paths: dict) -> dict[str, Path]:

@@ -24,8 +24,8 @@ import pandas as pd
 
 from .features import FEATURE_COLUMNS
 from .report import (FEATURE_MACRO, Macros, fmt_int, fmt_mm, fmt_percent, fmt_plain, fmt_r2,
-                     tex_number)
-from .runtime import atomic_path, read_json
+                     tex_number, write_generated)
+from .runtime import read_json
 
 MODELS = ("ridge", "random_forest", "kd")
 MACRO = {"ridge": "Ridge", "random_forest": "Forest", "kd": "KD"}
@@ -526,9 +526,4 @@ def write_beyond_tex(data: BeyondData, outputs: Mapping[str, str | Path]) -> Non
         "beyond_noise": noise_paragraph(data),
         "beyond_conclusion": conclusion_paragraph(data),
     }
-    missing = set(GENERATED_FILES) - set(outputs)
-    if missing:
-        raise ValueError(f"no output path for {sorted(missing)}")
-    for name in GENERATED_FILES:
-        with atomic_path(outputs[name]) as tmp:
-            tmp.write_text(texts[name])
+    write_generated(texts, GENERATED_FILES, outputs)

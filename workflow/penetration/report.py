@@ -915,6 +915,16 @@ def differences_paragraph(data: ReportData) -> str:
 
 # ---------------------------------------------------------------------------------- writing
 
+def write_generated(texts: dict[str, str], names, outputs) -> None:
+    """Write texts[name] to outputs[name] for every name, each atomically; every name needs a path."""
+    missing = set(names) - set(outputs)
+    if missing:
+        raise ValueError(f"no output path for {sorted(missing)}")
+    for name in names:
+        with atomic_path(outputs[name]) as tmp:
+            tmp.write_text(texts[name])
+
+
 def write_tex_inputs(data: ReportData, outputs: dict[str, str | Path]) -> None:
     """Write every generated file; `outputs` maps each name of GENERATED_FILES to its path."""
     texts = {
@@ -924,9 +934,4 @@ def write_tex_inputs(data: ReportData, outputs: dict[str, str | Path]) -> None:
         "table_comparison": comparison_table(data),
         "differences": differences_paragraph(data),
     }
-    missing = set(GENERATED_FILES) - set(outputs)
-    if missing:
-        raise ValueError(f"no output path for {sorted(missing)}")
-    for name in GENERATED_FILES:
-        with atomic_path(outputs[name]) as tmp:
-            tmp.write_text(texts[name])
+    write_generated(texts, GENERATED_FILES, outputs)
