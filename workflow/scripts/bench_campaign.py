@@ -33,7 +33,7 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration import costs, liggghts  # noqa: E402
-from penetration.config import load_config, load_schema  # noqa: E402
+from penetration.config import drop_stage, load_config, load_schema  # noqa: E402
 from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -75,16 +75,15 @@ def scratch_copy(results: Path, workdir: Path, config_path: Path) -> Path:
 
 
 def shipped_campaign(config: dict, results: Path, campaign_log: Path | None) -> list[str]:
-    # The campaign's drops only (extra drops of other studies live beside them).
-    keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"]
-    stops = {k: read_json(results / "drops" / f"rho_{k}" / "stop.json") for k in keys}
-    benchmarks = {k: costs.read_benchmark(results / "benchmarks" / "drops" / f"rho_{k}.tsv") for k in keys}
-    table = costs.drop_costs(stops, benchmarks)
+    # Rule campaign_costs already tabulates the campaign's drops (not the extra drops of other
+    # studies that live beside them) and their totals.
+    table = pd.read_csv(results / "benchmarks" / "drop_costs.csv", dtype={"density_key": str})
+    totals = read_json(results / "benchmarks" / "campaign_costs.json")
     bed = read_json(results / "bed" / "bed.json")
-    settle = costs.read_benchmark(results / "benchmarks" / "settle.tsv")
-    totals = costs.summary(table, settle, bed["grain_count"], config["simulation"]["timestep_s"])
+    settle = {"job_wall_time_s": totals["settle_job_wall_time_s"]}
+    drop_dt = drop_stage(config)["simulation"]["timestep_s"]
     lines = [
-        f"shipped campaign ({len(table)} drops, {bed['grain_count']} grains, dt {config['simulation']['timestep_s']:g} s)",
+        f"shipped campaign ({len(table)} drops, {bed['grain_count']} grains, dt {drop_dt:g} s)",
         f"  settle: {settle['job_wall_time_s']:.0f} s job wall, {bed['wall_time_s']:.0f} s LIGGGHTS, "
         f"{bed['physical_time_s']:.3f} s simulated",
         f"  drop job wall: mean {totals['drop_job_wall_time_mean_s']:.0f} s, min {totals['drop_job_wall_time_min_s']:.0f}, "
