@@ -66,10 +66,17 @@ def size_class_radii(bed: dict) -> np.ndarray:
     return 0.5 * (edges[:-1] + edges[1:])
 
 
+def insertion_seed(bed: dict) -> int:
+    """Seed of fix insert/pack: the first prime >= bed.seed."""
+    return primes_from(bed["seed"], 1)[0]
+
+
 def size_classes_deck(bed: dict) -> str:
     """LIGGGHTS commands defining the grain templates and their number-based distribution."""
     radii = size_class_radii(bed)
-    seeds = primes_from(bed["seed"] + 1, len(radii) + 1)
+    # LIGGGHTS refuses a template seed equal to the insertion's: start above it (for a prime
+    # bed.seed that is bed.seed + 1, so the shipped bed's seeds are unchanged).
+    seeds = primes_from(insertion_seed(bed) + 1, len(radii) + 1)
     lines = ["# Generated from config.yaml by penetration/liggghts.py: grain size classes."]
     for k, (radius, seed) in enumerate(zip(radii, seeds), start=1):
         lines.append(
@@ -343,7 +350,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "insert_ylo": r_max * 1.01,
             "insert_yhi": bed["insert_height_m"],
             "grain_count": bed["grain_count"],
-            "seed_insert": primes_from(bed["seed"], 1)[0],
+            "seed_insert": insertion_seed(bed),
             "size_classes_file": tmp / "size_classes.in",
             "check_steps": counts["settle_check_steps"],
             "max_checks": counts["settle_max_checks"],
