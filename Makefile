@@ -6,12 +6,13 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 JOBS ?= 2
 CONFIG ?= config.yaml
 REDUCED := config/reduced.yaml
+INDEPENDENT := config/independent_beds.yaml
 APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
                 texlive-fonts-recommended poppler-utils coreutils procps \
                 openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt verify bench
+.PHONY: all help setup apt venv demo report test unit dryrun lint rulegraph status adopt verify bench independent-beds
 
 all: setup ## Full campaign on config.yaml (settle, 100 drops, models, figures, report), two jobs
 	@echo ">> full campaign on $(CONFIG) with $(JOBS) jobs"
@@ -53,6 +54,11 @@ test: setup ## Unit tests, dry-run test and the end-to-end reduced-bed test with
 	@echo ">> pytest"
 	$(PYTHON) -m pytest -v -rs
 
+independent-beds: setup ## The first drops again on a fresh bed each (~1 h), then the shared report compares them
+	@echo ">> independent-bed campaign ($(INDEPENDENT)) with $(JOBS) jobs"
+	$(SNAKEMAKE) --configfile $(INDEPENDENT) -j $(JOBS) $(SNAKEMAKE_FLAGS)
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS)
+
 unit: ## Unit tests only (no LIGGGHTS runs)
 	$(PYTHON) -m pytest -q -m "not e2e"
 
@@ -62,6 +68,9 @@ dryrun: ## List the jobs the full campaign would run, without running them
 
 adopt: setup ## After a fresh clone: mark the shipped results/ as current (git does not keep mtimes)
 	@echo ">> snakemake --touch: shipped artifacts adopted, nothing is rerun"
+	@# The independent-bed campaign first: the shared campaign's comparison reads its dataset.
+	if [ -f results/independent_beds/dataset/drops.csv ]; then \
+	  $(SNAKEMAKE) --configfile $(INDEPENDENT) --touch -j1 --quiet; fi
 	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
 
 verify: ## Rerun VERIFY_DROPS (2) shipped drops at random; check they are bit-identical

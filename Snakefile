@@ -23,10 +23,12 @@ include: "workflow/rules/beyond.smk"
 include: "workflow/rules/report.smk"
 
 
+# The paper's campaign (one shared bed) ends in the report. With independent beds
+# (campaign.beds, config/independent_beds.yaml) the campaign ends at its models: the shared
+# campaign's report compares the two (rule independent_beds in beyond.smk).
 rule all:
     default_target: True
     input:
-        report=REPORT_PDF,
-        figures=FIGURE_FILES,
+        **(dict(report=REPORT_PDF, figures=FIGURE_FILES, beyond=BEYOND_FIGURE_FILES) if BED_COUNT == 1 else
+           dict(metrics=MODEL_METRICS, costs=rules.campaign_costs.output.summary)),
         sweep=f"{RESULTS}/models/sweep.csv",
-        beyond=BEYOND_FIGURE_FILES,

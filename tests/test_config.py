@@ -59,11 +59,24 @@ def test_default_and_reduced_configs_are_valid():
     ("drop.placement", "above", "drop.placement"),
     ("material.friction", DELETE, "material"),  # missing key
     ("results_dir", "results; rm -rf /", "results_dir"),
+    ("campaign.beds", "each_drop", "campaign.beds"),
+    ("campaign.beds", 0, "campaign.beds"),
+    ("campaign.beds", 101, "campaign.beds"),  # more beds than drops
+    ("campaign.beds", 5, "campaign.beds"),  # 4 training beds cannot fill 5 bed-wise CV folds
 ])
 def test_bad_values_are_refused_naming_the_key(path, value, key):
     with pytest.raises(ConfigError) as error:
         validate(with_value(path, value))
     assert f"'{key}" in str(error.value)
+
+
+def test_shipped_configs_are_valid_and_independent_beds_is_one_bed_per_drop():
+    assert load_config("config.yaml")["campaign"]["beds"] == "shared"
+    with open("config/independent_beds.yaml") as stream:
+        independent = load_config("config.yaml", yaml.safe_load(stream))  # merged as --configfile is
+    assert independent["campaign"]["beds"] == "per_drop"
+    assert independent["campaign"]["seed"] == DEFAULT["campaign"]["seed"]  # twins of the shared drops
+    assert validate(with_value("campaign.beds", 20))["campaign"]["beds"] == 20  # 16 training beds, 5 folds
 
 
 def test_misspelled_key_is_refused():

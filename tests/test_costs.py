@@ -31,7 +31,7 @@ def test_cost_summary_by_hand():
     benchmarks = {"10.000": {"job_wall_time_s": 100.0, "cpu_time_s": 95.0, "max_rss_MB": 120.0},
                   "40.000": {"job_wall_time_s": 150.0, "cpu_time_s": 140.0, "max_rss_MB": 131.0}}
     table = costs.drop_costs(stops, benchmarks)
-    totals = costs.summary(table, {"job_wall_time_s": 50.0}, grain_count=99, timestep_s=1e-6)
+    totals = costs.summary(table, [{"job_wall_time_s": 50.0}], grain_count=99, timestep_s=1e-6)
     assert totals["drop_job_wall_time_total_s"] == 250.0
     assert totals["drop_overhead_fraction"] == pytest.approx((250 - 228) / 250)
     assert totals["wall_time_per_simulated_second"] == pytest.approx(228 / 0.5)
@@ -39,6 +39,10 @@ def test_cost_summary_by_hand():
     assert totals["atom_steps_per_second"] == pytest.approx(5e7 / 228)
     assert totals["serial_total_h"] == pytest.approx(300 / 3600)
     assert list(costs.by_stop_time(table)["drops"]) == [1, 1]
+    # independent beds: every settle counts
+    two_beds = costs.summary(table, [{"job_wall_time_s": 50.0}, {"job_wall_time_s": 30.0}], 99, 1e-6)
+    assert (two_beds["beds"], two_beds["settle_job_wall_time_s"]) == (2, 80.0)
+    assert two_beds["serial_total_h"] == pytest.approx(330 / 3600)
 
 
 def test_loop_rate_sums_the_loop_time_lines():

@@ -339,3 +339,48 @@ def test_batched_permutation_importance_equals_one_shuffle_at_a_time(campaign):
         assert row["feature"] == column
         assert row["value"] == pytest.approx(np.mean(decreases), abs=1e-12)
         assert row["std"] == pytest.approx(np.std(decreases), abs=1e-12)
+
+
+def with_beds(drops: pd.DataFrame, bed_count: int) -> pd.DataFrame:
+    """The synthetic campaign on `bed_count` beds, drop i (in row order) on bed i mod K."""
+    return drops.assign(bed_id=np.arange(len(drops)) % bed_count)
+
+
+def test_shared_and_per_drop_beds_keep_the_drop_wise_split(main_fit, campaign):
+    drops, features = campaign
+    for beds in (1, len(drops)):  # nothing to keep together: the paper's split, the same fit
+        fit = models.fit_window(with_beds(drops, beds), features, MAIN_WINDOW_S, SMALL_CONFIG, subset_modes=())
+        assert fit.metrics["split"] == "by drop"
+        assert {k: v for k, v in fit.metrics.items() if k != "beds"} == \
+            {k: v for k, v in main_fit.metrics.items() if k != "beds"}
+
+
+def test_beds_shared_by_several_drops_stay_on_one_side(campaign, monkeypatch):
+    drops, features = campaign
+    bedded = with_beds(drops, 15)  # 75 included drops on 15 beds, 5 each
+    bed_of = bedded.set_index("drop_id")["bed_id"]
+    seen_folds = []
+    real_fit = GridSearchCV.fit
+
+    def recording_fit(self, X, y=None, groups=None, **kw):
+        for train_rows, valid_rows in self.cv.split(X, y, groups):
+            seen_folds.append((set(groups[train_rows]), set(groups[valid_rows])))
+        return real_fit(self, X, y, groups=groups, **kw)
+
+    monkeypatch.setattr(GridSearchCV, "fit", recording_fit)
+    fit = models.fit_window(bedded, features, MAIN_WINDOW_S, SMALL_CONFIG, subset_modes=("retuned",))
+    assert fit.metrics["split"] == "by bed" and fit.metrics["beds"] == 15
+    ridge = fit.predictions[fit.predictions["model"] == "ridge"]
+    train_beds = set(bed_of[ridge.query("split == 'train'")["drop_id"]])
+    test_beds = set(bed_of[ridge.query("split == 'test'")["drop_id"]])
+    assert not train_beds & test_beds
+    assert len(test_beds) == 3  # 20 % of 15 beds
+    # every CV fold of every search (both models, every subset) is bed-wise too
+    assert seen_folds and all(not (train & valid) for train, valid in seen_folds)
+    assert fit.metrics["models"]["ridge"]["test_r2"] > 0.98
+
+
+def test_too_few_training_beds_for_the_folds_is_refused(campaign):
+    drops, features = campaign
+    with pytest.raises(ValueError, match="4 training beds cannot fill models.cv_folds = 5"):
+        models.fit_window(with_beds(drops, 5), features, MAIN_WINDOW_S, SMALL_CONFIG, subset_modes=())

@@ -154,7 +154,7 @@ def test_a_drop_with_two_mpi_ranks_runs_as_one_slurm_job_of_two_tasks(cluster, s
     assert sorted(jobs.Comment) == [f"rule_drop_wildcards_{key}", "rule_settle_bed"], jobs
     # Two tasks of one CPU each (sacct reports no task count for the allocation itself).
     assert set(jobs.State) == {"COMPLETED"} and set(jobs.AllocCPUS) == {"2"}, jobs
-    for log in (tmp_path / "results/mpi/logs/settle.log", tmp_path / f"results/mpi/logs/drops/rho_{key}.log"):
+    for log in (tmp_path / "results/mpi/logs/bed/settle.log", tmp_path / f"results/mpi/logs/drops/rho_{key}.log"):
         text = log.read_text()
         assert "2 by 1 by 1 MPI processor grid" in text and " on 2 procs " in text, log
 

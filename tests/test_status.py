@@ -38,3 +38,17 @@ def test_counts_done_running_failed_and_todo(tmp_path):
     assert found.stages["dataset"] == "missing"
     text = status.render(found, jobs=2)
     assert f"3 done, 1 running, 2 failed, {len(keys) - 6} to do (of {len(keys)}); 1 capped" in text
+
+
+def test_independent_beds_are_counted_and_the_campaign_ends_at_its_models(tmp_path):
+    config = load_config("config/reduced.yaml", {"results_dir": str(tmp_path / "results"),
+                                                 "campaign": {"beds": "per_drop"}})
+    results = tmp_path / "results"
+    for bed_id in (0, 1, 2):
+        (results / "beds" / f"bed_{bed_id:03d}").mkdir(parents=True)
+        (results / "beds" / f"bed_{bed_id:03d}" / "bed.json").write_text("{}")
+    (results / "logs" / "beds" / "bed_003").mkdir(parents=True)
+    (results / "logs" / "beds" / "bed_003" / "settle.log").write_text("LIGGGHTS ...")
+    found = status.collect(config)
+    assert found.settle == "8 beds: 3 done, 1 running, 4 to do"
+    assert set(found.stages) == {"dataset", "models"}

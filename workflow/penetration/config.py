@@ -15,6 +15,7 @@ import jsonschema
 import yaml
 
 from .steps import ConfigError, drop_stage, step_counts, steps_of  # noqa: F401  (re-exported)
+from .beds import bed_count
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
 
@@ -77,6 +78,16 @@ def load_config(path: str | Path, overrides: dict | None = None) -> dict:
     if overrides:
         _merge(config, overrides)
     return validate(config)
+
+
+def load_workflow_config(path: str | Path) -> dict:
+    """The config Snakemake runs with `--configfile path`: config.yaml (beside the Snakefile)
+    with `path` merged on top, validated. An overlay such as config/independent_beds.yaml
+    is not a config on its own."""
+    default = Path(__file__).resolve().parents[2] / "config.yaml"
+    with open(path) as stream:
+        overlay = yaml.safe_load(stream) or {}
+    return load_config(default, overlay)
 
 
 def _merge(base: dict, extra: dict) -> None:
@@ -162,3 +173,13 @@ def check_consistency(config: dict) -> None:
     _require(n_drops - n_test >= models["cv_folds"],
              f"config keys 'campaign.size' ({camp['size']}) and 'models.cv_folds' ({models['cv_folds']}): "
              f"{n_drops - n_test} training drops cannot fill {models['cv_folds']} folds")
+    try:
+        n_beds = bed_count(camp.get("beds", "shared"), n_drops)
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+    if 1 < n_beds < n_drops:  # beds shared by several drops: the models split by bed
+        n_test_beds = math.ceil(models["test_fraction"] * n_beds)
+        _require(n_beds - n_test_beds >= models["cv_folds"],
+                 f"config keys 'campaign.beds' ({n_beds}) and 'models.cv_folds' ({models['cv_folds']}): "
+                 f"the models split by bed, and {n_beds - n_test_beds} training beds cannot fill "
+                 f"{models['cv_folds']} folds")

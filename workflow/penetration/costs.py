@@ -66,15 +66,21 @@ def by_stop_time(costs: pd.DataFrame) -> pd.DataFrame:
     }).reset_index()
 
 
-def summary(costs: pd.DataFrame, settle_benchmark: dict[str, float], grain_count: int, timestep_s: float) -> dict:
-    """Totals a user plans with: job times, simulated time, cost per simulated second and per atom-step."""
+def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grain_count: int,
+            timestep_s: float) -> dict:
+    """Totals a user plans with: job times, simulated time, cost per simulated second and per atom-step.
+
+    settle_benchmarks: one per settled bed (one for the paper's shared bed); their times add up.
+    """
+    settle = float(sum(b["job_wall_time_s"] for b in settle_benchmarks))
     total_job = float(costs["job_wall_time_s"].sum())
     total_liggghts = float(costs["liggghts_wall_time_s"].sum())
     simulated = float(costs["physical_time_s"].sum())
     atom_steps = simulated / timestep_s * (grain_count + 1)
     return {
         "drops": int(len(costs)),
-        "settle_job_wall_time_s": settle_benchmark["job_wall_time_s"],
+        "beds": len(settle_benchmarks),
+        "settle_job_wall_time_s": settle,
         "drop_job_wall_time_total_s": total_job,
         "drop_job_wall_time_mean_s": float(costs["job_wall_time_s"].mean()),
         "drop_job_wall_time_min_s": float(costs["job_wall_time_s"].min()),
@@ -86,7 +92,7 @@ def summary(costs: pd.DataFrame, settle_benchmark: dict[str, float], grain_count
         "wall_time_per_simulated_second": total_liggghts / simulated if simulated else math.nan,
         "atom_steps_per_second": atom_steps / total_liggghts if total_liggghts else math.nan,
         "max_rss_MB": float(np.nanmax(costs["max_rss_MB"].to_numpy())),
-        "serial_total_h": (settle_benchmark["job_wall_time_s"] + total_job) / 3600,
+        "serial_total_h": (settle + total_job) / 3600,
     }
 
 

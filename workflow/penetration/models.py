@@ -12,6 +12,10 @@ The paper's modelling stage, section by section:
   within +-10 % of it (:func:`normalised_residual`, :func:`fraction_within_band`).
 * Sec. 4.1 "Which feature should be used?": feature subsets retrained with the same split and
   hyperparameters (mode ``fixed_hyperparameters``); mode ``retuned`` adds a new grid search.
+* Independent beds (penetration/beds.py): when several drops share one of several beds, the
+  test split and the CV folds keep each bed's drops together (:func:`split_drop_ids`,
+  :func:`cv_splitter`), so no model is scored on a bed it has seen. One bed for all drops (the
+  paper) or one bed per drop leaves nothing to keep together: the drop-wise split above.
 * Supplementary b), Fig. 8: test R2 of both models against the window T_MAX, each window
   fitted by the same code (:func:`fit_window`, then :func:`collect_sweep`).
 
@@ -55,7 +59,8 @@ from sklearn.base import clone
 from sklearn.ensemble import RandomForestRegressor
 from sklearn.linear_model import Ridge
 from sklearn.metrics import mean_absolute_error, r2_score, root_mean_squared_error
-from sklearn.model_selection import GridSearchCV, KFold, ParameterGrid, train_test_split
+from sklearn.model_selection import (GridSearchCV, GroupKFold, GroupShuffleSplit, KFold, ParameterGrid,
+                                     train_test_split)
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 
@@ -122,10 +127,11 @@ def window_table(
     """Included drops joined with their features for one window, sorted by drop_id.
 
     Columns: drop_id, density_kg_m3 (carried along for reporting only, never a model input),
-    the label ``penetration_depth_m`` and ``feature_columns``. Drops with ``included`` false are
+    bed_id when the dataset has it (for bed-wise splits, never a model input), the label ``penetration_depth_m`` and ``feature_columns``. Drops with ``included`` false are
     dropped here, before anything is split or fitted.
     """
-    included = drops.loc[_as_bool(drops["included"]), ["drop_id", "density_kg_m3", LABEL_COLUMN]]
+    carried = ["drop_id", "density_kg_m3", *(["bed_id"] if "bed_id" in drops else []), LABEL_COLUMN]
+    included = drops.loc[_as_bool(drops["included"]), carried]
     in_window = np.isclose(features["window_s"].to_numpy(float), window_s,
                            rtol=0.0, atol=WINDOW_TOLERANCE_S)
     window_features = features.loc[in_window, ["drop_id", *feature_columns]]
@@ -151,20 +157,47 @@ def window_table(
 # Split, pipelines, grid search
 # ----------------------------------------------------------------------------------------------
 
-def split_drop_ids(drop_ids: Iterable[int], test_fraction: float, split_seed: int
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def beds_shared_by_several(groups: Sequence[int] | None) -> bool:
+    """Whether a split must keep beds together: several beds, and some bed under several drops."""
+    if groups is None:
+        return False
+    n_beds = len(np.unique(np.asarray(groups)))
+    return 1 < n_beds < len(groups)
+
+
+def split_drop_ids(drop_ids: Iterable[int], test_fraction: float, split_seed: int,
+                   bed_of_drop: Mapping[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Train and test drop ids: the seed-12345 split of the paper (with the default config).
 
     ``train_test_split(sorted ids, test_size=test_fraction, random_state=split_seed)``. Sorting
     first makes the split depend on the set of included drops only, not on the row order of
     the input files. The returned arrays keep train_test_split's (shuffled) order, which is the
     row order of the training matrix and therefore fixes the CV folds.
+
+    bed_of_drop (drop id -> bed id): where several drops share one of several beds, whole beds
+    go to the test side instead (``GroupShuffleSplit``, test_fraction of the beds, same seed).
     """
     ids = np.sort(np.asarray(list(drop_ids), dtype=int))
     if len(np.unique(ids)) != len(ids):
         raise ValueError("drop ids are not unique")
+    groups = None if bed_of_drop is None else np.array([bed_of_drop[i] for i in ids])
+    if beds_shared_by_several(groups):
+        splitter = GroupShuffleSplit(n_splits=1, test_size=test_fraction, random_state=split_seed)
+        train_rows, test_rows = next(splitter.split(ids, groups=groups))
+        return ids[train_rows], ids[test_rows]
     train_ids, test_ids = train_test_split(ids, test_size=test_fraction, random_state=split_seed)
     return np.asarray(train_ids), np.asarray(test_ids)
+
+
+def cv_splitter(models_config: Mapping, groups: Sequence[int] | None):
+    """CV folds of the grid search: KFold over drops, or GroupKFold over beds shared by several."""
+    folds, seed = int(models_config["cv_folds"]), int(models_config["random_state"])
+    if beds_shared_by_several(groups):
+        n_beds = len(np.unique(np.asarray(groups)))
+        if n_beds < folds:
+            raise ValueError(f"{n_beds} training beds cannot fill models.cv_folds = {folds} bed-wise folds")
+        return GroupKFold(folds, shuffle=True, random_state=seed)
+    return KFold(folds, shuffle=True, random_state=seed)
 
 
 def make_pipeline(model_name: str, random_state: int) -> Pipeline:
@@ -238,17 +271,19 @@ def tune(
     y_train_m: np.ndarray,
     grid: Mapping[str, Sequence],
     models_config: Mapping,
+    groups: Sequence[int] | None = None,
 ) -> Tuned:
     """K-fold grid search (scoring R2) on the training drops, then refit of the best candidate.
 
-    Folds: ``KFold(cv_folds, shuffle=True, random_state)``; candidates are ranked by mean CV R2
+    Folds: ``KFold(cv_folds, shuffle=True, random_state)``, bed-wise (:func:`cv_splitter`)
+    when ``groups`` (bed id per training row) has beds shared by several drops; candidates are ranked by mean CV R2
     and ties go to the first candidate in ``ParameterGrid`` order, as in GridSearchCV. A grid
     with one value per parameter gives the CV score of fixed hyperparameters.
     """
     random_state = int(models_config["random_state"])
     # A Ridge fit takes ~1 ms: worker processes would cost more than they save.
     n_jobs = int(models_config.get("n_jobs", 1)) if model_name == "random_forest" else 1
-    cv = KFold(int(models_config["cv_folds"]), shuffle=True, random_state=random_state)
+    cv = cv_splitter(models_config, groups)
     pipeline = make_pipeline(model_name, random_state)
     grid = {name: list(values) for name, values in grid.items()}
 
@@ -270,7 +305,7 @@ def tune(
         n_jobs=n_jobs,
         error_score="raise",
     )
-    search.fit(X_train, y_train_m)
+    search.fit(X_train, y_train_m, groups=np.asarray(groups) if beds_shared_by_several(groups) else None)
     results = search.cv_results_
     n_splits = cv.get_n_splits()
 
@@ -420,9 +455,11 @@ def fit_window(
     feature_columns = list(feature_columns)
     random_state = int(models_config["random_state"])
     table = window_table(drops, features, window_s, feature_columns).set_index("drop_id")
+    bed_of_drop = table["bed_id"].to_dict() if "bed_id" in table else None
     train_ids, test_ids = split_drop_ids(table.index, float(models_config["test_fraction"]),
-                                         int(models_config["split_seed"]))
+                                         int(models_config["split_seed"]), bed_of_drop)
     train, test = table.loc[train_ids], table.loc[test_ids]
+    train_beds = train["bed_id"].to_numpy() if bed_of_drop is not None else None
     y_train, y_test = train[LABEL_COLUMN].to_numpy(), test[LABEL_COLUMN].to_numpy()
     grids = hyperparameter_grids(models_config)
     LOG.info("window %.4f s: %d training and %d test drops", window_s, len(train), len(test))
@@ -432,7 +469,7 @@ def fit_window(
     prediction_frames, importance_frames = [], []
     for name in MODEL_NAMES:
         tuned[name] = tuned_model = tune(name, train[feature_columns], y_train, grids[name],
-                                         models_config)
+                                         models_config, train_beds)
         predicted_train = tuned_model.pipeline.predict(train[feature_columns])
         predicted_test = tuned_model.pipeline.predict(test[feature_columns])
         residual_test = normalised_residual(predicted_test, y_test)
@@ -459,12 +496,15 @@ def fit_window(
                                                     random_state))
 
     subsets = _subset_study(train, test, y_train, y_test, feature_columns, grids, tuned,
-                            models_config, subset_modes)
+                            models_config, subset_modes, train_beds)
     predictions = pd.concat(prediction_frames, ignore_index=True)  # model, train|test, drop_id
     metrics = {
         "window_s": float(window_s),
         "n_train": int(len(train)),
         "n_test": int(len(test)),
+        "beds": int(table["bed_id"].nunique()) if bed_of_drop is not None else 1,
+        "split": "by bed" if beds_shared_by_several(list(bed_of_drop.values()) if bed_of_drop else None)
+                 else "by drop",
         "features": feature_columns,
         "models": model_metrics,
     }
@@ -473,7 +513,7 @@ def fit_window(
 
 
 def _subset_study(train, test, y_train, y_test, feature_columns, grids, tuned, models_config,
-                  modes) -> pd.DataFrame:
+                  modes, train_beds=None) -> pd.DataFrame:
     """Rows of subsets.csv: one per subset x model x mode."""
     subsets = {name: list(columns)
                for name, columns in dict(models_config.get("subsets") or {}).items()}
@@ -491,7 +531,7 @@ def _subset_study(train, test, y_train, y_test, feature_columns, grids, tuned, m
                 else:
                     grid = (grids[name] if mode == "retuned"
                             else {k: [v] for k, v in tuned[name].best_params.items()})
-                    fitted = tune(name, train[columns], y_train, grid, models_config)
+                    fitted = tune(name, train[columns], y_train, grid, models_config, train_beds)
                 rows.append({
                     "subset": subset_name,
                     "features": "+".join(columns),

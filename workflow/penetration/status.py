@@ -17,8 +17,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .beds import bed_count, bed_dir
 from .campaign import campaign_table
-from .config import load_config
+from .config import load_workflow_config
 
 
 @dataclass
@@ -38,6 +39,16 @@ class CampaignStatus:
             return None
         remaining = len(self.todo) + len(self.failed) + 0.5 * len(self.running)
         return remaining * statistics.mean(self.wall_times_s) / max(jobs, 1)
+
+
+def settle_state(results: Path, folder: str, now: float, stale_s: float) -> str:
+    """'done', 'running', 'failed or interrupted' or 'to do' for the bed in results/<folder>."""
+    log = results / "logs" / folder / "settle.log"
+    if (results / folder / "bed.json").exists():
+        return "done"
+    if log.exists():
+        return "running" if now - log.stat().st_mtime < stale_s else "failed or interrupted"
+    return "to do"
 
 
 def drop_state(results: Path, key: str, now: float, stale_s: float) -> str:
@@ -62,12 +73,13 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None) -> C
     keys = list(campaign_table(config["campaign"])["density_key"])
     now = time.time() if now is None else now
     status = CampaignStatus(total=len(keys))
-    bed = results / "bed" / "bed.json"
-    settle_log = results / "logs" / "settle.log"
-    if bed.exists():
-        status.settle = "done"
-    elif settle_log.exists():
-        status.settle = "running" if now - settle_log.stat().st_mtime < stale_s else "failed or interrupted"
+    n_beds = bed_count(config["campaign"]["beds"], len(keys))
+    bed_states = [settle_state(results, bed_dir(k, n_beds), now, stale_s) for k in range(n_beds)]
+    if n_beds == 1:
+        status.settle = bed_states[0]
+    else:
+        counts = {state: bed_states.count(state) for state in dict.fromkeys(bed_states)}
+        status.settle = f"{n_beds} beds: " + ", ".join(f"{n} {state}" for state, n in counts.items())
     for key in keys:
         state = drop_state(results, key, now, stale_s)
         getattr(status, state).append(key)
@@ -78,9 +90,11 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None) -> C
                 status.capped.append(key)
     stops = [results / "drops" / f"rho_{k}" / "stop.json" for k in keys]
     upstream = _newest_mtime(stops)
-    for stage, artifact in (("dataset", results / "dataset" / "drops.csv"),
-                            ("models", results / "models" / "sweep.csv"),
-                            ("report", results / "report" / "report.pdf")):
+    # With independent beds the campaign ends at its models (Snakefile, rule all).
+    stages = [("dataset", results / "dataset" / "drops.csv"), ("models", results / "models" / "sweep.csv")]
+    if n_beds == 1:
+        stages.append(("report", results / "report" / "report.pdf"))
+    for stage, artifact in stages:
         if not artifact.exists():
             status.stages[stage] = "missing"
         elif len(status.done) < len(keys) or artifact.stat().st_mtime < upstream:
@@ -118,7 +132,7 @@ def main(argv=None) -> None:
     parser.add_argument("--stale-seconds", type=float, default=120.0,
                         help="a log silent for longer than this counts as a dead run")
     args = parser.parse_args(argv)
-    print(render(collect(load_config(args.configfile), args.stale_seconds), args.jobs))
+    print(render(collect(load_workflow_config(args.configfile), args.stale_seconds), args.jobs))
 
 
 if __name__ == "__main__":

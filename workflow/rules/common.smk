@@ -10,6 +10,8 @@ PACKAGE_PARENT = Path(workflow.basedir) / "workflow"
 sys.path.insert(0, str(PACKAGE_PARENT))
 os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PACKAGE_PARENT), os.environ.get("PYTHONPATH")]))
 
+from penetration.beds import BED_DIR_PATTERN, assign_beds, bed_dir, bed_id_of_dir
+from penetration.beds import settle_settings as settle_settings_of_bed
 from penetration.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.cluster import simulation_resources
 from penetration.config import check_consistency, normalise_execution_keys
@@ -20,13 +22,23 @@ normalise_execution_keys(config)
 
 RESULTS = config["results_dir"]
 DECKS = Path(workflow.basedir) / "decks"
-CAMPAIGN = campaign_table(config["campaign"])
+CAMPAIGN = assign_beds(campaign_table(config["campaign"]), config["campaign"]["beds"])
 DENSITY_KEYS = list(CAMPAIGN["density_key"])
+BED_COUNT = int(CAMPAIGN["bed_id"].max()) + 1
+# Folders of the settled beds under RESULTS ("bed" for the paper's shared bed).
+BED_DIRS = [bed_dir(k, BED_COUNT) for k in range(BED_COUNT)]
+BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
 MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
 
 
-wildcard_constraints:
-    density_key=DENSITY_KEY_PATTERN,
+def bed_of_drop(wildcards):
+    """Folder of the bed a drop falls on; drops outside the campaign table use bed 0."""
+    return BED_DIRS[BED_OF_KEY.get(wildcards.density_key, 0)]
+
+
+def drop_bed_file(name):
+    """Input function of the drop rule: one file of the bed the drop falls on."""
+    return lambda wildcards: f"{RESULTS}/{bed_of_drop(wildcards)}/{name}"
 
 
 def package_files(*names):
@@ -59,3 +71,16 @@ def config_sections(*names, omit=()):
 
 def window_ms(window_s):
     return round(window_s * 1000)
+
+
+def settle_settings(wildcards):
+    """Params of settle_bed: the simulation sections (not the drops' time step, which does not
+    change a bed) with the bed's own seed (a shared bed keeps bed.seed, penetration/beds.py)."""
+    return settle_settings_of_bed(
+        config_sections("liggghts", "bed", "material", "simulation", omit=["simulation.drop_timestep_s"]),
+        bed_id_of_dir(wildcards.bed_dir), BED_COUNT)
+
+
+wildcard_constraints:
+    density_key=DENSITY_KEY_PATTERN,
+    bed_dir=BED_DIR_PATTERN,

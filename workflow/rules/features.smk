@@ -22,17 +22,18 @@ rule parse_trajectory:
 rule build_dataset:
     input:
         campaign=rules.sample_densities.output.table,
-        grains=rules.settle_bed.output.grains,
-        bed=rules.settle_bed.output.meta,
+        grains=expand(f"{RESULTS}/{{bed_dir}}/grains.csv", bed_dir=BED_DIRS),
+        beds=expand(f"{RESULTS}/{{bed_dir}}/bed.json", bed_dir=BED_DIRS),
         trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=DENSITY_KEYS),
         stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
-        code=package_files("dataset", "features", "trajectory", "runtime"),
+        code=package_files("dataset", "features", "trajectory", "runtime", "beds"),
     output:
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
         summary=f"{RESULTS}/dataset/summary.json",
     params:
         settings=config_sections("features", "simulation", "drop"),
+        bed_dirs=BED_DIRS,
     log:
         f"{RESULTS}/logs/build_dataset.log",
     resources:

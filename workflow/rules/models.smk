@@ -7,6 +7,7 @@ MODELS_WINDOW_S_BY_MS = {
     for w in sorted({*config["features"]["windows_s"], config["features"]["main_window_s"]})
 }
 MODELS_MAIN_WINDOW_MS = window_ms(config["features"]["main_window_s"])
+MODEL_METRICS = [f"{RESULTS}/models/window_{ms:03d}ms/metrics.json" for ms in MODELS_WINDOW_S_BY_MS]
 
 
 def models_window_s(wildcards):
@@ -65,7 +66,7 @@ rule fit_models:
 
 rule sweep_windows:
     input:
-        metrics=[f"{RESULTS}/models/window_{ms:03d}ms/metrics.json" for ms in MODELS_WINDOW_S_BY_MS],
+        metrics=MODEL_METRICS,
         code=package_files("models", "runtime", "features"),
     output:
         sweep=f"{RESULTS}/models/sweep.csv",

@@ -21,22 +21,22 @@ rule sample_densities:
 
 
 rule settle_bed:
+    # One rule for every bed: {bed_dir} is "bed" (the paper's shared bed) or "beds/bed_NNN".
     input:
         deck=DECKS / "in.settle",
         common=DECKS / "common.in",
         code=package_files("liggghts", "dumps", "steps", "runtime"),
     output:
-        restart=f"{RESULTS}/bed/bed.restart",
-        grains=f"{RESULTS}/bed/grains.csv",
-        meta=f"{RESULTS}/bed/bed.json",
+        restart=f"{RESULTS}/{{bed_dir}}/bed.restart",
+        grains=f"{RESULTS}/{{bed_dir}}/grains.csv",
+        meta=f"{RESULTS}/{{bed_dir}}/bed.json",
     params:
-        # The drops' time step does not change the bed.
-        settings=config_sections(*SIMULATION_SECTIONS, omit=["simulation.drop_timestep_s"]),
+        settings=settle_settings,
     log:
-        liggghts=f"{RESULTS}/logs/settle.log",
-        runner=f"{RESULTS}/logs/settle.runner.log",
+        liggghts=f"{RESULTS}/logs/{{bed_dir}}/settle.log",
+        runner=f"{RESULTS}/logs/{{bed_dir}}/settle.runner.log",
     benchmark:
-        f"{RESULTS}/benchmarks/settle.tsv"
+        f"{RESULTS}/benchmarks/{{bed_dir}}/settle.tsv"
     resources:
         **simulation_resources(config, "settle"),
     script:
@@ -45,9 +45,9 @@ rule settle_bed:
 
 rule drop:
     input:
-        restart=rules.settle_bed.output.restart,
-        grains=rules.settle_bed.output.grains,
-        meta=rules.settle_bed.output.meta,
+        restart=drop_bed_file("bed.restart"),
+        grains=drop_bed_file("grains.csv"),
+        meta=drop_bed_file("bed.json"),
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
         code=package_files("liggghts", "dumps", "steps", "runtime", "campaign"),
@@ -80,8 +80,8 @@ rule campaign_costs:
     input:
         stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
         benchmarks=expand(f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv", density_key=DENSITY_KEYS),
-        settle_benchmark=f"{RESULTS}/benchmarks/settle.tsv",
-        bed=rules.settle_bed.output.meta,
+        settle_benchmarks=expand(f"{RESULTS}/benchmarks/{{bed_dir}}/settle.tsv", bed_dir=BED_DIRS),
+        beds=expand(f"{RESULTS}/{{bed_dir}}/bed.json", bed_dir=BED_DIRS),
         code=package_files("costs", "dataset", "dumps", "runtime", "campaign", "features"),
     output:
         table=f"{RESULTS}/benchmarks/drop_costs.csv",

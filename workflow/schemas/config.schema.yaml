@@ -105,6 +105,15 @@ properties:
         default: []
         items: {type: number, exclusiveMinimum: 0}
         description: densities run in addition to the drawn ones
+      beds:
+        default: shared
+        description: >-
+          which settled bed each drop falls on (penetration/beds.py): shared (one bed, the
+          paper), per_drop (a freshly settled, seeded bed for every drop) or an integer K
+          (K beds, drop i on bed i mod K; the models then split by bed)
+        oneOf:
+          - {type: string, enum: [shared, per_drop]}
+          - {type: integer, minimum: 1}
   features:
     type: object
     additionalProperties: false
@@ -224,3 +233,9 @@ properties:
         properties:
           members_csv: {type: [string, "null"], default: ensembles/timestep/members.csv, description: "replicate drops (ensemble.py members.csv) relative to results_dir; null: no noise floor"}
           reference_setting: {type: string, default: timestep_s-1e-06, description: the ensemble setting used (column 'setting')}
+      independent_beds:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          results_dir: {type: [string, "null"], default: independent_beds, pattern: "^[A-Za-z0-9_./-]+$", description: "results of the independent-bed campaign (config/independent_beds.yaml) relative to results_dir; compared with this campaign when its dataset exists; null: no comparison"}

@@ -36,7 +36,7 @@ def main(argv=None) -> None:
     campaign = pd.DataFrame({"drop_id": range(len(keys)), "density_key": keys})
     drops, features, _ = dataset.build(
         campaign, trajectories, {k: dataset.load_stop(p) for k, p in zip(keys, stops)},
-        pd.read_csv(results / "bed" / "grains.csv"), read_json(results / "bed" / "bed.json"), config)
+        {0: (pd.read_csv(results / "bed" / "grains.csv"), read_json(results / "bed" / "bed.json"))}, config)
     built = time.perf_counter()
     rows = sum(len(t) for t in trajectories.values())
     print(f"drops: {len(keys)}  trajectory rows: {rows}  windows: {features.window_s.nunique()}")

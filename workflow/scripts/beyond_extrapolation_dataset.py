@@ -17,9 +17,9 @@ with logged(snakemake.log[0]) as log:  # noqa: F821 - injected by Snakemake
                     for p in snakemake.input.trajectories}  # noqa: F821
     stops = {dataset.density_key_of_path(p): dataset.load_stop(p)
              for p in snakemake.input.stops}  # noqa: F821
-    drops, features, _ = dataset.build(extra, trajectories, stops,
-                                       pd.read_csv(snakemake.input.grains),  # noqa: F821
-                                       read_json(snakemake.input.bed),  # noqa: F821
+    # Drops outside the campaign table fall on bed 0 (penetration/beds.py).
+    bed_zero = (pd.read_csv(snakemake.input.grains), read_json(snakemake.input.bed))  # noqa: F821
+    drops, features, _ = dataset.build(extra, trajectories, stops, {0: bed_zero},
                                        snakemake.params.settings)  # noqa: F821
     for table, path in ((drops, snakemake.output.drops), (features, snakemake.output.features)):  # noqa: F821
         with atomic_path(path) as tmp:
