@@ -113,3 +113,7 @@ beyond:
     # Replicate drops (workflow/scripts/ensemble.py), relative to results_dir; null: none.
     members_csv: ensembles/timestep/members.csv
     reference_setting: timestep_s-1e-06
+  independent_beds:
+    # The same drops on a fresh bed each (config/independent_beds.yaml, `make independent-beds`),
+    # relative to results_dir; compared with this campaign when its dataset exists.
+    results_dir: independent_beds

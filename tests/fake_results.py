@@ -278,7 +278,7 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
     drops/rho_<key>/{snapshot_050ms.csv, snapshot_final.csv, stop.json},
     trajectories/rho_<key>.csv.gz, dataset/{drops.csv, features.csv},
     models/window_<ms>ms/{metrics.json, predictions.csv, importances.csv, subsets.csv},
-    models/sweep.csv, benchmarks/{settle.tsv, drops/rho_<key>.tsv}.
+    models/sweep.csv, benchmarks/{bed/settle.tsv, drops/rho_<key>.tsv}.
     densities_kg_m3 replaces the random draw (e.g. the campaign's own densities, so that a
     Snakemake run over the fake tree finds the files its DENSITY_KEYS name).
     all_snapshots=False writes the two bed snapshots only for the densest drop (the one the
@@ -309,7 +309,7 @@ def make_fake_results(root: str | Path, config: dict | None = None, n_drops: int
         "timestep_s": config["simulation"]["timestep_s"],
     }
     (root / "bed" / "bed.json").write_text(json.dumps(bed_meta, indent=2))
-    write_benchmark(root / "benchmarks" / "settle.tsv", bed_meta["wall_time_s"] + 2.0, 110.2, 129.8)
+    write_benchmark(root / "benchmarks" / "bed" / "settle.tsv", bed_meta["wall_time_s"] + 2.0, 110.2, 129.8)
 
     cfg_campaign = config["campaign"]
     densities = rng.uniform(cfg_campaign["density_min_kg_m3"], cfg_campaign["density_max_kg_m3"],
@@ -549,8 +549,48 @@ def make_fake_beyond(root: str | Path, config: dict, members: bool = True,
         ucfg["confidence"], source="members.csv" if members else None)
     paths["noise"].write_text(json.dumps(summary, indent=2))
     statistics.to_csv(paths["statistics"], index=False)
+    _fake_independent_beds(root, config, drops, paths, rng, available=members)
     paths["config"] = config  # the settings used (beyond section with the small overrides)
     return paths
+
+
+def _fake_independent_beds(root: Path, config: dict, drops: pd.DataFrame, paths: dict, rng,
+                           available: bool) -> None:
+    """beyond/independent_beds/* as rule independent_beds writes them: twins of the first (up to
+    30) campaign drops, each on a fake bed of its own; with available=False the "not available"
+    files of a campaign without that run."""
+    from penetration import bed_comparison, evaluation, models
+
+    out = root / "beyond" / "independent_beds"
+    out.mkdir(parents=True, exist_ok=True)
+    names = ("summary", "paired", "scores", "bootstrap", "folds", "ranking")
+    paths.update({f"beds_{name}": out / f"{name}.{'json' if name == 'summary' else 'csv'}" for name in names})
+    if not available:
+        paths["beds_summary"].write_text(json.dumps({"available": False, "source": None}))
+        for name, columns in (("paired", bed_comparison.PAIRED_COLUMNS), ("scores", bed_comparison.SCORE_COLUMNS),
+                              ("bootstrap", bed_comparison.BOOTSTRAP_COLUMNS),
+                              ("folds", bed_comparison.FOLD_COLUMNS), ("ranking", bed_comparison.RANKING_COLUMNS)):
+            pd.DataFrame(columns=columns).to_csv(paths[f"beds_{name}"], index=False)
+        return
+    bed = json.loads((root / "bed" / "bed.json").read_text())
+    first = drops.sort_values("drop_id").head(30)
+    twin_drops, twin_features = _fake_drop_rows(list(first["density_kg_m3"]), config, bed["y_sup_m"], rng, 0)
+    twin_drops["bed_id"] = np.arange(len(twin_drops))
+    twin_drops["bed_y_sup_m"] = bed["y_sup_m"] + rng.normal(0, 3e-4, len(twin_drops))
+    twin_drops["contact_time_geometric_s"] = 0.026 + rng.normal(0, 1e-3, len(twin_drops))
+    twin_drops["density_key"] = list(first["density_key"])
+    twin_features["density_key"] = list(first["density_key"])
+    window = config["features"]["main_window_s"]
+    metrics = json.loads((root / "models" / f"window_{round(window * 1000):03d}ms" / "metrics.json").read_text())
+    noise = json.loads(paths["noise"].read_text())
+    result = bed_comparison.compare(
+        models.read_drops(root / "dataset" / "drops.csv"), models.read_features(root / "dataset" / "features.csv"),
+        twin_drops, twin_features, evaluation.hyperparameters_of(metrics), window,
+        config["beyond"]["uncertainty"], int(config["models"]["random_state"]),
+        noise["pooled_label_sd_m"] if noise.get("available") else None)
+    paths["beds_summary"].write_text(json.dumps({"available": True, "source": "fake", **result["summary"]}))
+    for name in names[1:]:
+        result[name].to_csv(paths[f"beds_{name}"], index=False)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ import pandas as pd
 import pytest
 
 import fake_results
-from penetration import (beyond_plots, beyond_report, costs, evaluation, models, noise_floor,
+from penetration import (beds_report, beyond_plots, beyond_report, costs, evaluation, models, noise_floor,
                          plotting, report)
 from penetration.dataset import density_key_of_path, load_stop
 
@@ -88,7 +88,7 @@ def _costs(root: Path, config: dict):
                   for p in sorted((root / "benchmarks" / "drops").glob("rho_*.tsv"))}
     table = costs.drop_costs(stops, benchmarks)
     bed = json.loads((root / "bed" / "bed.json").read_text())
-    totals = costs.summary(table, costs.read_benchmark(root / "benchmarks" / "settle.tsv"),
+    totals = costs.summary(table, [costs.read_benchmark(root / "benchmarks" / "bed" / "settle.tsv")],
                            bed["grain_count"], config["simulation"]["timestep_s"])
     return table, totals
 
@@ -136,6 +136,9 @@ def _draw_beyond_figures(root: Path, config: dict, paths: dict) -> dict[str, tup
             pd.read_csv(paths["kfold"]), pd.read_csv(paths["curve"]), noise),
         "noise_floor": lambda: beyond_plots.noise_floor_figure(
             members, drops, noise, pd.read_csv(paths["bootstrap"]), pd.read_csv(paths["kfold"])),
+        "independent_beds": lambda: beyond_plots.independent_beds_figure(
+            pd.read_csv(paths["beds_paired"]), pd.read_csv(paths["beds_scores"]),
+            json.loads(paths["beds_summary"].read_text())),
     }
     return _save_figures(root, config, figures)
 
@@ -148,8 +151,10 @@ def _write_beyond_tex(root: Path, config: dict, paths: dict) -> dict[str, Path]:
         bootstrap=paths["bootstrap"], kfold=paths["kfold"], curve=paths["curve"],
         noise=paths["noise"], metrics=root / "models" / f"window_{window_ms:03d}ms" / "metrics.json")
     outputs = {name: root / "report" / "generated" / f"{name}.tex"
-               for name in beyond_report.GENERATED_FILES}
+               for name in (*beyond_report.GENERATED_FILES, *beds_report.BEDS_TEX_NAMES)}
     beyond_report.write_beyond_tex(data, outputs)
+    beds_report.write_beds_tex(json.loads(paths["beds_summary"].read_text()), pd.read_csv(paths["beds_scores"]),
+                               pd.read_csv(paths["beds_bootstrap"]), pd.read_csv(paths["beds_ranking"]), outputs)
     return outputs
 
 
@@ -339,7 +344,7 @@ def test_tex_inputs_of_a_small_campaign(reduced_tree):
 
 # ------------------------------------------------------------------------ beyond the paper
 
-BEYOND_FIGURES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor"]
+BEYOND_FIGURES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor", "independent_beds"]
 
 
 @pytest.mark.parametrize("name", BEYOND_FIGURES)
@@ -375,13 +380,40 @@ def test_beyond_numbers_equal_the_artifacts(full_tree):
     assert not set(macros) & set(_macros(full_tree))
 
 
+def test_independent_beds_numbers_equal_the_artifacts(full_tree, reduced_tree):
+    tex = full_tree["beyond"]["tex"]
+    macros = report.parse_macros(tex["beyond_beds_numbers"].read_text())
+    paths = full_tree["beyond"]["paths"]
+    summary = json.loads(paths["beds_summary"].read_text())
+    scores = pd.read_csv(paths["beds_scores"]).set_index(["campaign", "model", "metric"])
+    boot = pd.read_csv(paths["beds_bootstrap"]).set_index(["model", "metric"])
+    assert macros["BedsN"] == str(summary["n_pairs"]) == "30"
+    assert macros["BedsDiffSdMm"] == report.fmt_mm(summary["difference_sd_m"])
+    assert macros["BedsBedSdMm"] == report.fmt_mm(summary["bed_sd_m"])
+    assert macros["BedsRidgeRTwoShared"] == report.fmt_r2(scores.loc[("shared", "ridge", "r2"), "mean"])
+    assert macros["BedsRandomForestMAEMmDiffHigh"] == report.fmt_mm(
+        scores.loc[("independent-shared", "random_forest", "mae_m"), "high"])
+    assert macros["BedsRandomForestRTwoDiffBootLow"] == report.fmt_r2(boot.loc[("random_forest", "r2"), "low"])
+    table = tex["beyond_beds_table"].read_text()
+    assert report.fmt_r2(scores.loc[("independent", "random_forest", "r2"), "mean"]) in table
+    assert table.count("\\\\") == 2 + 4  # two header rows, two models x two metrics
+    assert tex["beyond_beds_ranking"].read_text().count("\\Feat") == 6
+    assert not set(macros) & (set(_macros(full_tree)) | set(report.parse_macros(tex["beyond_numbers"].read_text())))
+    reduced = reduced_tree["beyond"]["tex"]
+    assert "has not been run" in reduced["beyond_beds_text"].read_text()
+    assert "not available" in reduced["beyond_beds_table"].read_text()
+    assert set(report.parse_macros(reduced["beyond_beds_numbers"].read_text())) == set(macros)
+
+
 def test_beyond_text_uses_defined_macros(full_tree, reduced_tree):
     for tree in (full_tree, reduced_tree):
         defined = set(_macros(tree)) | set(report.parse_macros(
-            tree["beyond"]["tex"]["beyond_numbers"].read_text()))
+            tree["beyond"]["tex"]["beyond_numbers"].read_text())) | set(report.parse_macros(
+            tree["beyond"]["tex"]["beyond_beds_numbers"].read_text()))
         defined |= {"Rsq", "dpen", "rhointr", "ysup", "Tmax", "ref", "texttt", "paragraph",
                     "FoldCount", "max", "mathrm", "textmu", "ensuremath"}
-        for name in ("beyond_conclusion", "beyond_noise"):
+        for name in ("beyond_conclusion", "beyond_noise", "beyond_beds_text", "beyond_beds_table",
+                     "beyond_beds_ranking"):
             text = tree["beyond"]["tex"][name].read_text()
             used = set(re.findall(r"\\([A-Z][A-Za-z]+)", text))
             assert used <= defined, (name, used - defined)
@@ -432,7 +464,7 @@ def test_cost_appendix_equals_the_benchmarks(full_tree):
     assert macros["CostDrops"] == str(len(walls))
     assert macros["CostDropMeanS"] == f"{np.mean(walls):.0f}"
     assert macros["CostDropMaxS"] == f"{max(walls):.0f}"
-    settle = costs.read_benchmark(root / "benchmarks" / "settle.tsv")["job_wall_time_s"]
+    settle = costs.read_benchmark(root / "benchmarks" / "bed" / "settle.tsv")["job_wall_time_s"]
     assert macros["CostSerialH"] == f"{(settle + sum(walls)) / 3600:.2f}"
     table, _ = _costs(root, full_tree["config"])
     groups = costs.by_stop_time(table)

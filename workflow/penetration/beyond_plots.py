@@ -303,3 +303,74 @@ def noise_floor_figure(members: pd.DataFrame | None, drops: pd.DataFrame, noise:
     ax_rmse.legend(loc="upper right", fontsize=6.2, borderaxespad=0.2)
     _panel_label(ax_rmse, "b")
     return fig
+
+
+# ---------------------------------------------------------------------- 5 independent beds
+
+CAMPAIGN_STYLE = {"shared": dict(color="0.45", marker="o", label="shared bed (paper)"),
+                  "independent": dict(color="tab:orange", marker="D", label="own bed per drop")}
+
+
+def independent_beds_figure(paired: pd.DataFrame, scores: pd.DataFrame, summary: Mapping) -> Figure:
+    """(a) d_pen against rho of the twin drops, shared bed and own bed, twins joined; (b) the
+    twin difference against rho, beside +-2 sd of the chaotic scatter on one bed; (c) pooled
+    out-of-fold R^2 and (d) MAE of both models on both campaigns (mean and range over the
+    repeats of the K-fold)."""
+    fig = new_figure(FULL_WIDTH_IN, 5.0)
+    (ax_depth, ax_diff), (ax_r2, ax_mae) = fig.subplots(2, 2)
+    if not summary.get("available"):
+        for ax in (ax_depth, ax_diff, ax_r2, ax_mae):
+            ax.set_axis_off()
+        ax_depth.text(0.0, 0.5, "no independent-bed campaign available\n(config/independent_beds.yaml)",
+                      transform=ax_depth.transAxes, color="tab:red")
+        return fig
+    rho = paired["density_kg_m3"]
+    for campaign in ("shared", "independent"):
+        style = CAMPAIGN_STYLE[campaign]
+        ax_depth.scatter(rho, paired[f"{campaign}_penetration_depth_m"], s=12, color=style["color"],
+                         marker=style["marker"], label=style["label"], zorder=3)
+    ax_depth.vlines(rho, paired["shared_penetration_depth_m"], paired["independent_penetration_depth_m"],
+                    color="0.7", linewidth=0.7, zorder=2)
+    ax_depth.set_xlabel(DENSITY_QUANTITY.label)
+    ax_depth.set_ylabel(f"{DPEN} (mm)")
+    set_axis_scale(ax_depth.yaxis, MM_PER_M)
+    ax_depth.legend(loc="upper left", fontsize=6.5, borderaxespad=0.2)
+    _panel_label(ax_depth, "a")
+
+    ax_diff.axhline(0.0, color="0.6", linewidth=0.8)
+    chaos = summary.get("chaos_sd_m")
+    if chaos:
+        band = 2.0 * np.sqrt(2.0) * chaos  # two drops' chaos: the difference's sd is sqrt(2) sd
+        ax_diff.axhspan(-band, band, color=CEILING_COLOUR, alpha=0.15, linewidth=0,
+                        label=r"$\pm 2\sqrt{2}\,\sigma$ chaos on one bed")
+    ax_diff.scatter(rho, paired["difference_m"], s=12, color="tab:orange", marker="D", zorder=3,
+                    label="own bed − shared bed")
+    ax_diff.axhline(summary["difference_mean_m"], color="tab:orange", linestyle="--", linewidth=0.9,
+                    label="mean difference")
+    ax_diff.set_xlabel(DENSITY_QUANTITY.label)
+    ax_diff.set_ylabel(f"twin difference of {DPEN} (mm)")
+    set_axis_scale(ax_diff.yaxis, MM_PER_M)
+    ax_diff.legend(loc="lower left", fontsize=6.2, borderaxespad=0.2)
+    _panel_label(ax_diff, "b")
+
+    models_shown = [m for m in ORDER if m in set(scores["model"])]
+    for ax, metric, label, letter in ((ax_r2, "r2", "out-of-fold $R^2$", "c"),
+                                      (ax_mae, "mae_m", "out-of-fold MAE (mm)", "d")):
+        for offset, campaign in ((-0.15, "shared"), (0.15, "independent")):
+            style = CAMPAIGN_STYLE[campaign]
+            for k, model in enumerate(models_shown):
+                row = scores[(scores["campaign"] == campaign) & (scores["model"] == model)
+                             & (scores["metric"] == metric)].iloc[0]
+                ax.errorbar([k + offset], [row["mean"]],
+                            yerr=[[row["mean"] - row["low"]], [row["high"] - row["mean"]]],
+                            fmt=style["marker"], color=style["color"], capsize=3, markersize=5,
+                            label=style["label"] if k == 0 else None)
+        ax.set_xticks(range(len(models_shown)), [NAMES[m] for m in models_shown])
+        ax.set_xlim(-0.6, len(models_shown) - 0.4)
+        ax.set_ylabel(label)
+        if metric == "mae_m":
+            ax.set_ylim(bottom=0)
+            set_axis_scale(ax.yaxis, MM_PER_M)
+        ax.legend(loc="best", fontsize=6.2, borderaxespad=0.2)
+        _panel_label(ax, letter)
+    return fig

@@ -10,6 +10,7 @@
 # FIGURES, FIGURE_LOGS, FIGURE_DPI (figures.smk), rules.drop / rules.parse_trajectory.
 import os
 
+from penetration.beds_report import BEDS_TEX_NAMES
 from penetration.campaign import density_key
 
 BEYOND = f"{RESULTS}/beyond"
@@ -25,13 +26,13 @@ if _overlap:
                      "already campaign drops")
 CAMPAIGN_TRAJECTORIES = expand(rules.parse_trajectory.output.trajectory,
                                density_key=DENSITY_KEYS)
-BEYOND_FIGURE_NAMES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor"]
+BEYOND_FIGURE_NAMES = ["kd_baseline", "extrapolation", "uncertainty", "noise_floor", "independent_beds"]
 BEYOND_FIGURE_FILES = [f"{FIGURES}/{name}.{ext}" for name in BEYOND_FIGURE_NAMES
                        for ext in ("pdf", "png")]
 BEYOND_FIGURE_PDFS = [f"{FIGURES}/{name}.pdf" for name in BEYOND_FIGURE_NAMES]
 BEYOND_TEX_NAMES = ["beyond_numbers", "beyond_table_models", "beyond_table_extrapolation",
                     "beyond_noise", "beyond_conclusion"]
-BEYOND_TEX = [f"{RESULTS}/report/generated/{name}.tex" for name in BEYOND_TEX_NAMES]
+BEYOND_TEX = [f"{RESULTS}/report/generated/{name}.tex" for name in (*BEYOND_TEX_NAMES, *BEDS_TEX_NAMES)]
 BEYOND_PNG = {
     name: report(f"{FIGURES}/{name}.png", caption=f"../../report/captions/{name}.rst",
                  category="Beyond the paper")
@@ -46,6 +47,15 @@ _members = BEYOND_CFG["noise_floor"]["members_csv"]
 ENSEMBLE_MEMBERS = f"{RESULTS}/{_members}" if _members else None
 ENSEMBLE_INPUT = ({"members": ENSEMBLE_MEMBERS}
                   if ENSEMBLE_MEMBERS and os.path.exists(ENSEMBLE_MEMBERS) else {})
+
+# The independent-bed campaign (config/independent_beds.yaml) is run by hand as well (an hour
+# of settles and drops); the comparison uses its dataset when it exists, as for the members.
+_independent = BEYOND_CFG["independent_beds"]["results_dir"]
+INDEPENDENT_RESULTS = f"{RESULTS}/{_independent}" if _independent else None
+INDEPENDENT_INPUT = (
+    {"independent_drops": f"{INDEPENDENT_RESULTS}/dataset/drops.csv",
+     "independent_features": f"{INDEPENDENT_RESULTS}/dataset/features.csv"}
+    if INDEPENDENT_RESULTS and os.path.exists(f"{INDEPENDENT_RESULTS}/dataset/drops.csv") else {})
 
 
 # Settings every study shares (all from the config, so a change reruns what it touches).
@@ -103,8 +113,9 @@ rule extrapolation_dataset:
     input:
         trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=EXTRA_KEYS),
         stops=expand(rules.drop.output.stop, density_key=EXTRA_KEYS),
-        grains=f"{RESULTS}/bed/grains.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        # The extra drops fall on bed 0 (penetration/beds.py).
+        grains=f"{RESULTS}/{BED_DIRS[0]}/grains.csv",
+        bed=f"{RESULTS}/{BED_DIRS[0]}/bed.json",
         code=package_files("dataset", "features", "trajectory", "runtime", "campaign"),
     output:
         drops=f"{BEYOND}/extrapolation/dataset/drops.csv",
@@ -236,6 +247,35 @@ rule noise_floor:
         "../scripts/beyond_noise_floor.py"
 
 
+rule independent_beds:
+    # Shared bed vs one bed per drop on the twin drops of both campaigns (penetration/bed_comparison.py).
+    input:
+        **INDEPENDENT_INPUT,
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        noise=rules.noise_floor.output.summary,
+        code=package_files("bed_comparison", "evaluation", "models", "features", "runtime"),
+    output:
+        summary=f"{BEYOND}/independent_beds/summary.json",
+        paired=f"{BEYOND}/independent_beds/paired.csv",
+        scores=f"{BEYOND}/independent_beds/scores.csv",
+        bootstrap=f"{BEYOND}/independent_beds/bootstrap.csv",
+        folds=f"{BEYOND}/independent_beds/folds.csv",
+        ranking=f"{BEYOND}/independent_beds/ranking.csv",
+    params:
+        settings=BEYOND_SETTINGS,
+        independent_results=INDEPENDENT_RESULTS or "",
+    resources:
+        **BEYOND_RESOURCES,
+    log:
+        f"{BEYOND_LOGS}/independent_beds.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond/independent_beds.tsv"
+    script:
+        "../scripts/beyond_independent_beds.py"
+
+
 # ------------------------------------------------------------------------ figures (one each)
 
 rule figure_kd_baseline:
@@ -327,6 +367,42 @@ rule figure_noise_floor:
         f"{FIGURE_LOGS}/noise_floor.log",
     script:
         "../scripts/fig_noise_floor.py"
+
+
+rule tex_independent_beds:
+    input:
+        summary=rules.independent_beds.output.summary,
+        scores=rules.independent_beds.output.scores,
+        bootstrap=rules.independent_beds.output.bootstrap,
+        ranking=rules.independent_beds.output.ranking,
+        code=package_files("beds_report", "report", "plotting", "features", "runtime"),
+    output:
+        **{name: f"{RESULTS}/report/generated/{name}.tex" for name in BEDS_TEX_NAMES},
+    resources:
+        **BEYOND_RESOURCES,
+    log:
+        f"{FIGURE_LOGS}/tex_independent_beds.log",
+    script:
+        "../scripts/beyond_beds_tex.py"
+
+
+rule figure_independent_beds:
+    input:
+        summary=rules.independent_beds.output.summary,
+        paired=rules.independent_beds.output.paired,
+        scores=rules.independent_beds.output.scores,
+        code=package_files("beyond_plots", "plotting", "runtime"),
+    output:
+        pdf=f"{FIGURES}/independent_beds.pdf",
+        png=BEYOND_PNG["independent_beds"],
+    params:
+        dpi=FIGURE_DPI,
+    resources:
+        **FIGURE_RESOURCES,
+    log:
+        f"{FIGURE_LOGS}/independent_beds.log",
+    script:
+        "../scripts/fig_independent_beds.py"
 
 
 # --------------------------------------------------------------------------------- report TeX

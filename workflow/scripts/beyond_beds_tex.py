@@ -1,0 +1,12 @@
+"""Snakemake adapter of rule tex_independent_beds: the report's "One bed or many" TeX."""
+import pandas as pd
+
+from penetration import beds_report
+from penetration.runtime import logged, read_json
+
+with logged(snakemake.log[0]) as log:  # noqa: F821 - injected by Snakemake
+    i = snakemake.input  # noqa: F821
+    summary = read_json(i.summary)
+    beds_report.write_beds_tex(summary, pd.read_csv(i.scores), pd.read_csv(i.bootstrap), pd.read_csv(i.ranking),
+                               {name: snakemake.output[name] for name in beds_report.BEDS_TEX_NAMES})  # noqa: F821
+    log.info("independent-beds TeX (%s)", "available" if summary.get("available") else "not available")
