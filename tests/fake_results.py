@@ -587,7 +587,7 @@ def _fake_independent_beds(root: Path, config: dict, drops: pd.DataFrame, paths:
         models.read_drops(root / "dataset" / "drops.csv"), models.read_features(root / "dataset" / "features.csv"),
         twin_drops, twin_features, evaluation.hyperparameters_of(metrics), window,
         config["beyond"]["uncertainty"], int(config["models"]["random_state"]),
-        noise["pooled_label_sd_m"] if noise.get("available") else None)
+        pd.read_csv(paths["statistics"]) if noise.get("available") else None)
     paths["beds_summary"].write_text(json.dumps({"available": True, "source": "fake", **result["summary"]}))
     for name in names[1:]:
         result[name].to_csv(paths[f"beds_{name}"], index=False)

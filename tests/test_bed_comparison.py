@@ -44,25 +44,41 @@ def twins():
     return shared, independent, offsets
 
 
-def compare(shared, independent, chaos_sd_m=None):
-    return bed_comparison.compare(*shared, *independent, HYPERPARAMETERS, WINDOW_S, UNCERTAINTY, 0, chaos_sd_m)
+def chaos_statistics(sd_at_10_m: float, sd_at_45_m: float) -> pd.DataFrame:
+    """noise_floor/statistics.csv rows of replicate drops at 10 and 45 kg/m^3."""
+    return pd.DataFrame({"density_kg_m3": [10.0, 45.0], "quantity": "penetration_depth_m", "n": 10,
+                         "mean": 0.03, "sd": [sd_at_10_m, sd_at_45_m]})
+
+
+def compare(shared, independent, chaos=None):
+    return bed_comparison.compare(*shared, *independent, HYPERPARAMETERS, WINDOW_S, UNCERTAINTY, 0, chaos)
 
 
 def test_identical_campaigns_compare_equal(twins):
     shared, _, _ = twins
-    result = compare(shared, shared, chaos_sd_m=3e-4)
+    result = compare(shared, shared, chaos_statistics(3e-4, 3e-4))
     s = result["summary"]
     assert s["n_pairs"] == 40 and s["difference_sd_m"] == 0.0 and s["bed_sd_m"] == 0.0
     differences = result["scores"].query("campaign == 'independent-shared'")
     assert (differences[["mean", "low", "high"]].to_numpy() == 0.0).all()
-    assert (result["bootstrap"][["difference", "low", "high"]].to_numpy() == 0.0).all()
+    boot = result["bootstrap"]
+    assert (boot.loc[boot["campaign"] == "independent", ["difference", "low", "high"]].to_numpy() == 0.0).all()
+    # the shared campaign's drops all lie on one y_sup: from the surface, y is y shifted, same scores
+    surface = result["scores"].query("campaign == 'surface-shared'")
+    np.testing.assert_allclose(surface[["mean", "low", "high"]].to_numpy(float), 0.0, atol=1e-9)
+    np.testing.assert_allclose(boot.loc[boot["campaign"] == "surface", ["difference", "low", "high"]].to_numpy(float),
+                               0.0, atol=1e-9)
 
 
 def test_unseen_bed_offsets_lower_the_scores_and_are_measured(twins):
     shared, independent, offsets = twins
-    chaos = 3e-4 / np.sqrt(2)  # any small value: the twins differ by the offsets only
-    result = compare(shared, independent, chaos_sd_m=chaos)
+    # sigma(rho) rising linearly in variance from 1e-4 to 5e-4 m: rms over the twins by hand
+    result = compare(shared, independent, chaos_statistics(1e-4, 5e-4))
     s = result["summary"]
+    density = result["paired"]["density_kg_m3"].to_numpy()
+    variance = 1e-8 + (density - 10.0) / 35.0 * (25e-8 - 1e-8)
+    chaos = np.sqrt(np.mean(variance))
+    assert s["chaos_sd_m"] == pytest.approx(chaos)
     np.testing.assert_allclose(result["paired"]["difference_m"], offsets, atol=1e-12)
     assert s["difference_sd_m"] == pytest.approx(np.std(offsets, ddof=1))
     assert s["bed_sd_m"] == pytest.approx(np.sqrt(np.var(offsets, ddof=1) - 2 * chaos**2))
@@ -73,15 +89,17 @@ def test_unseen_bed_offsets_lower_the_scores_and_are_measured(twins):
         # the offsets (sd 4 mm) are as large as the label's spread from y_m (sd ~6 mm)
         assert scores.loc[("independent-shared", model, "r2"), "high"] < -0.2
         assert scores.loc[("independent-shared", model, "mae_m"), "low"] > 0
-    bootstrap = result["bootstrap"].set_index(["model", "metric"])
+    bootstrap = result["bootstrap"].set_index(["campaign", "model", "metric"])
     for model in ("ridge", "random_forest"):
-        row = bootstrap.loc[(model, "r2")]
+        row = bootstrap.loc[("independent", model, "r2")]
         assert row["high"] < 0 and row["low"] < row["difference"] < row["high"]
-        assert row["shared"] - row["independent"] == pytest.approx(-row["difference"])
+        assert row["estimate"] - row["shared"] == pytest.approx(row["difference"])
     # both campaigns were split by the same folds of the same drop ids
     folds = result["folds"]
     assert (folds.groupby(["repeat", "fold", "model"])["n_test"].nunique() == 1).all()
-    assert len(result["out_of_fold"]) == 2 * 2 * UNCERTAINTY["kfold_repeats"] * 40
+    assert len(result["out_of_fold"]) == 3 * 2 * UNCERTAINTY["kfold_repeats"] * 40  # campaigns x models
+    # y from each bed's surface: the offsets move the label, not the surface (here), so no help
+    assert scores.loc[("surface-shared", "ridge", "r2"), "high"] < -0.2
     ranking = result["ranking"].set_index(["campaign", "feature"])
     assert ranking.loc[("shared", "y_m"), ["rank_abs_pearson_r", "rank_rf_impurity",
                                            "rank_ridge_abs_coefficient"]].tolist() == [1, 1, 1]
@@ -110,3 +128,18 @@ def test_trend_residual_sd_by_hand():
     residual_sd = bed_comparison.trend_residual_sd(density, line + wiggle, degree=1)
     fit = np.polyval(np.polyfit(density, line + wiggle, 1), density)
     assert residual_sd == pytest.approx(np.sqrt(np.sum((line + wiggle - fit) ** 2) / 3))
+
+
+def test_measuring_y_from_its_own_bed_surface_removes_a_surface_offset(twins):
+    """Beds whose surfaces differ (y_sup offsets) but whose grains stop the intruder alike: the
+    absolute y carries the offset and the label does not, so only y from the surface predicts."""
+    shared, _, _ = twins
+    n = len(shared[0])
+    offsets = np.random.default_rng(5).normal(0.0, 4e-3, n)
+    drops, features = shared[0].copy(), shared[1].copy()
+    drops["bed_id"], drops["bed_y_sup_m"] = np.arange(n), 0.107 + offsets
+    features["y_m"] = features["y_m"] + offsets  # the whole drop sits higher by the offset
+    result = compare(shared, (drops, features))
+    scores = result["scores"].set_index(["campaign", "model", "metric"])
+    assert scores.loc[("independent-shared", "ridge", "r2"), "high"] < -0.05  # 2 mm of label error
+    assert abs(scores.loc[("surface-shared", "ridge", "r2"), "mean"]) < 0.01

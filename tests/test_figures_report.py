@@ -386,14 +386,16 @@ def test_independent_beds_numbers_equal_the_artifacts(full_tree, reduced_tree):
     paths = full_tree["beyond"]["paths"]
     summary = json.loads(paths["beds_summary"].read_text())
     scores = pd.read_csv(paths["beds_scores"]).set_index(["campaign", "model", "metric"])
-    boot = pd.read_csv(paths["beds_bootstrap"]).set_index(["model", "metric"])
+    boot = pd.read_csv(paths["beds_bootstrap"]).set_index(["campaign", "model", "metric"])
     assert macros["BedsN"] == str(summary["n_pairs"]) == "30"
     assert macros["BedsDiffSdMm"] == report.fmt_mm(summary["difference_sd_m"])
     assert macros["BedsBedSdMm"] == report.fmt_mm(summary["bed_sd_m"])
     assert macros["BedsRidgeRTwoShared"] == report.fmt_r2(scores.loc[("shared", "ridge", "r2"), "mean"])
     assert macros["BedsRandomForestMAEMmDiffHigh"] == report.fmt_mm(
         scores.loc[("independent-shared", "random_forest", "mae_m"), "high"])
-    assert macros["BedsRandomForestRTwoDiffBootLow"] == report.fmt_r2(boot.loc[("random_forest", "r2"), "low"])
+    assert macros["BedsRandomForestRTwoDiffBootLow"] == report.fmt_r2(boot.loc[("independent", "random_forest", "r2"), "low"])
+    assert macros["BedsRidgeMAEMmSurfaceDiffBootHigh"] == report.fmt_mm(boot.loc[("surface", "ridge", "mae_m"), "high"])
+    assert macros["BedsRidgeRTwoSurface"] == report.fmt_r2(scores.loc[("surface", "ridge", "r2"), "mean"])
     table = tex["beyond_beds_table"].read_text()
     assert report.fmt_r2(scores.loc[("independent", "random_forest", "r2"), "mean"]) in table
     assert table.count("\\\\") == 2 + 4  # two header rows, two models x two metrics

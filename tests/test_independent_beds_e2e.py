@@ -60,7 +60,7 @@ def test_every_drop_falls_on_its_own_seeded_bed(independent_run):
         path = out / "trajectories" / f"rho_{row.density_key}.csv.gz"
         assert row.penetration_depth_m == pytest.approx(meta["y_sup_m"] - trajectory.read(path)["y_m"].min(), abs=1e-9)
     assert len({round(s, 9) for s in surfaces}) == TWINS  # six different beds
-    assert all(not np.array_equal(grains[0][["x", "y"]].to_numpy(), g[["x", "y"]].to_numpy()) for g in grains[1:])
+    assert all(not np.array_equal(grains[0][["x_m", "y_m"]].to_numpy(), g[["x_m", "y_m"]].to_numpy()) for g in grains[1:])
     assert not (out / "bed").exists()  # no shared bed was settled
     costs = json.loads((out / "benchmarks" / "campaign_costs.json").read_text())
     assert (costs["beds"], costs["drops"]) == (TWINS, TWINS)

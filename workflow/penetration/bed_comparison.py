@@ -15,6 +15,9 @@ drop i of the other at the same density. On those n pairs:
   the paper's training split of the shared campaign), so only the beds differ; the difference
   independent - shared gets the range over the repeats (how the folds move it) and a paired
   bootstrap interval over the twins (:func:`bootstrap_difference`: how another n twins would).
+  A third variant, "surface", refits the independent campaign with y measured from each bed's
+  own surface: the paper's y is an absolute height, which on independent beds also carries the
+  bed's surface height.
 * :func:`feature_ranking`: which features carry the label in each campaign: |Pearson r| with
   the label, Random Forest impurity importance and the Ridge standardised coefficient, ranked.
 
@@ -30,11 +33,15 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from . import evaluation, models
+from . import evaluation, models, noise_floor
 from .features import FEATURE_COLUMNS
 
 LABEL_COLUMN = models.LABEL_COLUMN
-CAMPAIGNS = ("shared", "independent")
+# "surface": the independent campaign with y (the intruder's height at T_MAX, an absolute
+# coordinate in the paper) measured from its own bed's surface y_sup instead, which is known
+# before the drop. On one shared bed the two are the same feature up to a constant.
+CAMPAIGNS = ("shared", "independent", "surface")
+VARIANTS = ("independent", "surface")
 MODEL_NAMES = models.MODEL_NAMES
 PAIRED_COLUMNS = [
     "drop_id", "density_key", "density_kg_m3", "bed_id", "bed_y_sup_m",
@@ -123,8 +130,9 @@ def label_scatter(paired: pd.DataFrame, chaos_sd_m: float | None) -> dict:
 def campaign_tables(shared_drops: pd.DataFrame, shared_features: pd.DataFrame,
                     independent_drops: pd.DataFrame, independent_features: pd.DataFrame,
                     paired: pd.DataFrame, window_s: float) -> dict[str, pd.DataFrame]:
-    """Model tables (models.window_table) of the twin drops in each campaign, both indexed by the
-    independent campaign's drop id, so one set of folds splits both the same way."""
+    """Model tables (models.window_table) of the twin drops, shared / independent / surface (the
+    independent one with y_m - bed_y_sup_m), all indexed by the independent campaign's drop id,
+    so one set of folds splits every one the same way."""
     shared = evaluation.campaign_table(shared_drops, shared_features, window_s)
     shared = shared.reset_index().merge(shared_drops[["drop_id", "density_key"]], on="drop_id")
     id_of_key = dict(zip(paired["density_key"], paired["drop_id"]))
@@ -132,7 +140,9 @@ def campaign_tables(shared_drops: pd.DataFrame, shared_features: pd.DataFrame,
         drop_id=lambda t: t["density_key"].map(id_of_key)).drop(columns="density_key")
     independent = evaluation.campaign_table(independent_drops, independent_features, window_s)
     independent = independent.loc[independent.index.isin(paired["drop_id"])]
-    tables = {"shared": shared.set_index("drop_id").sort_index(), "independent": independent.sort_index()}
+    surface_m = independent_drops.set_index("drop_id").loc[independent.index, "bed_y_sup_m"]
+    tables = {"shared": shared.set_index("drop_id").sort_index(), "independent": independent.sort_index(),
+              "surface": independent.assign(y_m=independent["y_m"] - surface_m).sort_index()}
     if not tables["shared"].index.equals(tables["independent"].index):
         raise ValueError("the twin drops of the two campaigns differ after the models' selection")
     return tables
@@ -173,7 +183,7 @@ SCORE_COLUMNS = ["campaign", "model", "metric", "mean", "low", "high", "confiden
 def score_summary(out_of_fold: pd.DataFrame, confidence: float) -> pd.DataFrame:
     """Per campaign and model: each repeat's pooled out-of-fold R^2, MAE and RMSE (all n drops
     predicted once), mean and central `confidence` range over repeats; campaign
-    "independent-shared": the paired difference of the same repeat's scores."""
+    "independent-shared" and "surface-shared": the paired difference of the same repeat's scores."""
     pooled = {}
     for (campaign, model, repeat), group in out_of_fold.groupby(["campaign", "model", "repeat"]):
         pooled[campaign, model, repeat] = evaluation.scores(group["real_m"], group["predicted_m"])
@@ -182,7 +192,8 @@ def score_summary(out_of_fold: pd.DataFrame, confidence: float) -> pd.DataFrame:
     for model in MODEL_NAMES:
         for metric in evaluation.METRICS:
             per_campaign = {c: np.array([pooled[c, model, r][metric] for r in repeats]) for c in CAMPAIGNS}
-            per_campaign["independent-shared"] = per_campaign["independent"] - per_campaign["shared"]
+            for variant in VARIANTS:
+                per_campaign[f"{variant}-shared"] = per_campaign[variant] - per_campaign["shared"]
             for campaign, values in per_campaign.items():
                 low, high = evaluation.percentile_interval(values, confidence)
                 rows.append({"campaign": campaign, "model": model, "metric": metric,
@@ -191,13 +202,14 @@ def score_summary(out_of_fold: pd.DataFrame, confidence: float) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=SCORE_COLUMNS)
 
 
-BOOTSTRAP_COLUMNS = ["model", "metric", "shared", "independent", "difference", "low", "high",
+BOOTSTRAP_COLUMNS = ["campaign", "model", "metric", "shared", "estimate", "difference", "low", "high",
                      "confidence", "resamples", "n_drops"]
 
 
 def bootstrap_difference(out_of_fold: pd.DataFrame, resamples: int, seed: int, confidence: float
                          ) -> pd.DataFrame:
-    """Sampling uncertainty of the difference independent - shared: each drop's out-of-fold
+    """Sampling uncertainty of the differences independent - shared and surface - shared (rows
+    by campaign = the variant): each drop's out-of-fold
     prediction averaged over the repeats, then a percentile bootstrap over the twin pairs (the
     same resampled pairs for both campaigns). The range over repeats (score_summary) shows how
     the folds move a score; this shows how another set of n twins would."""
@@ -209,7 +221,7 @@ def bootstrap_difference(out_of_fold: pd.DataFrame, resamples: int, seed: int, c
         per_campaign = {c: mean_prediction[(mean_prediction["campaign"] == c) & (mean_prediction["model"] == model)]
                         .sort_values("drop_id") for c in CAMPAIGNS}
         ids = [per_campaign[c]["drop_id"].to_numpy() for c in CAMPAIGNS]
-        if not np.array_equal(*ids):
+        if not all(np.array_equal(ids[0], other) for other in ids[1:]):
             raise ValueError(f"{model}: the two campaigns' out-of-fold drops differ")
         if index is None:  # one set of resamples for every model
             index = rng.integers(0, len(ids[0]), size=(int(resamples), len(ids[0])))
@@ -218,14 +230,15 @@ def bootstrap_difference(out_of_fold: pd.DataFrame, resamples: int, seed: int, c
                     for c in CAMPAIGNS}
         estimates = {c: evaluation.scores(per_campaign[c]["real_m"], per_campaign[c]["predicted_m"])
                      for c in CAMPAIGNS}
-        for metric in evaluation.METRICS:
-            low, high = evaluation.percentile_interval(
-                matrices["independent"][metric] - matrices["shared"][metric], confidence)
-            rows.append({"model": model, "metric": metric, "shared": estimates["shared"][metric],
-                         "independent": estimates["independent"][metric],
-                         "difference": estimates["independent"][metric] - estimates["shared"][metric],
-                         "low": low, "high": high, "confidence": float(confidence),
-                         "resamples": int(resamples), "n_drops": len(ids[0])})
+        for variant in VARIANTS:
+            for metric in evaluation.METRICS:
+                low, high = evaluation.percentile_interval(
+                    matrices[variant][metric] - matrices["shared"][metric], confidence)
+                rows.append({"campaign": variant, "model": model, "metric": metric,
+                             "shared": estimates["shared"][metric], "estimate": estimates[variant][metric],
+                             "difference": estimates[variant][metric] - estimates["shared"][metric],
+                             "low": low, "high": high, "confidence": float(confidence),
+                             "resamples": int(resamples), "n_drops": len(ids[0])})
     return pd.DataFrame(rows, columns=BOOTSTRAP_COLUMNS)
 
 
@@ -257,13 +270,20 @@ def feature_ranking(tables: Mapping[str, pd.DataFrame], hyperparameters: Mapping
 def compare(shared_drops: pd.DataFrame, shared_features: pd.DataFrame,
             independent_drops: pd.DataFrame, independent_features: pd.DataFrame,
             hyperparameters: Mapping[str, dict], window_s: float, uncertainty: Mapping,
-            random_state: int, chaos_sd_m: float | None) -> dict:
+            random_state: int, chaos_statistics: pd.DataFrame | None) -> dict:
     """Everything the report's comparison needs: paired, folds, out_of_fold, scores, bootstrap,
-    ranking (tables) and summary (dict)."""
+    ranking (tables) and summary (dict).
+
+    chaos_statistics: the noise floor's within-density statistics of replicate drops on one bed
+    (noise_floor/statistics.csv), or None; the chaos sd is sigma(rho) interpolated at the twins'
+    densities, root-mean-squared over them."""
     paired = paired_drops(shared_drops, independent_drops)
     tables = campaign_tables(shared_drops, shared_features, independent_drops, independent_features,
                              paired, window_s)
     paired = paired[paired["drop_id"].isin(tables["shared"].index)].reset_index(drop=True)
+    chaos_sd_m = None
+    if chaos_statistics is not None:
+        chaos_sd_m = float(np.sqrt(np.mean(noise_floor.noise_variance_at(paired["density_kg_m3"], chaos_statistics))))
     folds, out_of_fold = kfold_scores(tables, hyperparameters, int(uncertainty["kfold_repeats"]),
                                       int(uncertainty["kfold_splits"]), int(uncertainty["seed"]),
                                       random_state)

@@ -308,14 +308,15 @@ def noise_floor_figure(members: pd.DataFrame | None, drops: pd.DataFrame, noise:
 # ---------------------------------------------------------------------- 5 independent beds
 
 CAMPAIGN_STYLE = {"shared": dict(color="0.45", marker="o", label="shared bed (paper)"),
-                  "independent": dict(color="tab:orange", marker="D", label="own bed per drop")}
+                  "independent": dict(color="tab:orange", marker="D", label="own bed per drop"),
+                  "surface": dict(color="tab:blue", marker="^", label="own bed, $y$ from its surface")}
 
 
 def independent_beds_figure(paired: pd.DataFrame, scores: pd.DataFrame, summary: Mapping) -> Figure:
     """(a) d_pen against rho of the twin drops, shared bed and own bed, twins joined; (b) the
     twin difference against rho, beside +-2 sd of the chaotic scatter on one bed; (c) pooled
-    out-of-fold R^2 and (d) MAE of both models on both campaigns (mean and range over the
-    repeats of the K-fold)."""
+    out-of-fold R^2 and (d) MAE of both models on the shared bed, on a bed per drop, and on a bed
+    per drop with y measured from its surface (mean and range over the repeats of the K-fold)."""
     fig = new_figure(FULL_WIDTH_IN, 5.0)
     (ax_depth, ax_diff), (ax_r2, ax_mae) = fig.subplots(2, 2)
     if not summary.get("available"):
@@ -356,7 +357,7 @@ def independent_beds_figure(paired: pd.DataFrame, scores: pd.DataFrame, summary:
     models_shown = [m for m in ORDER if m in set(scores["model"])]
     for ax, metric, label, letter in ((ax_r2, "r2", "out-of-fold $R^2$", "c"),
                                       (ax_mae, "mae_m", "out-of-fold MAE (mm)", "d")):
-        for offset, campaign in ((-0.15, "shared"), (0.15, "independent")):
+        for offset, campaign in ((-0.22, "shared"), (0.0, "independent"), (0.22, "surface")):
             style = CAMPAIGN_STYLE[campaign]
             for k, model in enumerate(models_shown):
                 row = scores[(scores["campaign"] == campaign) & (scores["model"] == model)

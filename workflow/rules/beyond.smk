@@ -255,7 +255,8 @@ rule independent_beds:
         features=f"{RESULTS}/dataset/features.csv",
         metrics=f"{MAIN_MODELS_DIR}/metrics.json",
         noise=rules.noise_floor.output.summary,
-        code=package_files("bed_comparison", "evaluation", "models", "features", "runtime"),
+        noise_statistics=rules.noise_floor.output.statistics,
+        code=package_files("bed_comparison", "evaluation", "noise_floor", "models", "features", "runtime"),
     output:
         summary=f"{BEYOND}/independent_beds/summary.json",
         paired=f"{BEYOND}/independent_beds/paired.csv",

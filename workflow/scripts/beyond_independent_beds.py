@@ -18,12 +18,13 @@ with logged(snakemake.log[0]) as log:  # noqa: F821 - injected by Snakemake
             models.write_csv(o[name], pd.DataFrame(columns=columns))
     else:
         noise = read_json(i.noise)
+        chaos = pd.read_csv(i.noise_statistics) if noise.get("available") else None
         result = bed_comparison.compare(
             models.read_drops(i.drops), models.read_features(i.features),
             models.read_drops(i.independent_drops), models.read_features(i.independent_features),
             evaluation.hyperparameters_of(read_json(i.metrics)), float(settings["features"]["main_window_s"]),
             settings["beyond"]["uncertainty"], int(settings["models"]["random_state"]),
-            noise["pooled_label_sd_m"] if noise.get("available") else None)
+            chaos)
         write_json(o.summary, {"available": True, "source": source, **result["summary"]})
         for name in ("paired", "scores", "bootstrap", "folds", "ranking"):
             models.write_csv(o[name], result[name])
