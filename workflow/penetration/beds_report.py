@@ -9,6 +9,7 @@ Without the independent-bed campaign every file says so, and the report still bu
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Mapping
 
@@ -22,6 +23,7 @@ NA = "n/a"
 MODEL_TEX = {"ridge": ("Ridge", "Ridge"), "random_forest": ("RF", "RandomForest")}
 CAMPAIGN_MACROS = {"shared": "Shared", "independent": "Independent", "surface": "Surface",
                    "independent-shared": "Diff", "surface-shared": "SurfaceDiff"}
+MODEL_NAMES_TEXT = {"ridge": "Ridge", "random_forest": "Random Forest"}
 METRIC_TEX = {"r2": ("$R^2$", "RTwo", fmt_r2), "mae_m": ("MAE (mm)", "MAEMm", fmt_mm)}
 SUMMARY_MM = {"DiffSdMm": "difference_sd_m", "DiffMeanMm": "difference_mean_m",
               "DiffSeMm": "difference_mean_se_m", "DiffMaxMm": "difference_abs_max_m",
@@ -46,7 +48,8 @@ def _boot(bootstrap: pd.DataFrame, variant: str, model: str, metric: str) -> pd.
     return rows.iloc[0]
 
 
-def beds_macros(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFrame) -> Macros:
+def beds_macros(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFrame,
+                ranking: pd.DataFrame) -> Macros:
     m = Macros()
     available = bool(summary.get("available"))
     m.add("BedsAvailable", "yes" if available else "no")
@@ -61,6 +64,8 @@ def beds_macros(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFrame)
     for name, key in SUMMARY_MM.items():
         m.add(f"Beds{name}", fmt_mm(summary.get(key)) if available else NA)
     m.add("BedsContactSdMs", fmt_ms(summary["contact_time_sd_independent_s"]) if available else NA)
+    chaos = summary.get("chaos_sd_m") if available else None
+    m.add("BedsChaosPairSdMm", fmt_mm(math.sqrt(2.0) * chaos) if chaos is not None else NA)
     for model, (_, model_macro) in MODEL_TEX.items():
         for metric, (_, metric_macro, formatter) in METRIC_TEX.items():
             for campaign, campaign_macro in CAMPAIGN_MACROS.items():
@@ -78,6 +83,11 @@ def beds_macros(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFrame)
                 stem = f"Beds{model_macro}{metric_macro}{variant_macro}Boot"
                 m.add(stem + "Low", formatter(boot["low"]) if available else NA)
                 m.add(stem + "High", formatter(boot["high"]) if available else NA)
+    table = ranking.set_index(["campaign", "feature"])["abs_pearson_r"] if available else None
+    for column in FEATURE_COLUMNS:
+        for campaign, campaign_macro in (("shared", "Shared"), ("independent", "Independent")):
+            m.add(f"BedsAbsR{campaign_macro}{FEATURE_MACRO[column]}",
+                  fmt_r(table[(campaign, column)]) if available else NA)
     return m
 
 
@@ -159,50 +169,71 @@ def beds_paragraph(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFra
                    "standard errors of zero: the shared bed's release point is a typical one.")
     if summary.get("bed_sd_m") is not None:
         out.append("Chaos alone, from the replicate drops on the shared bed, scatters \\dpen{} by "
-                   "\\BedsChaosSdMm~mm per drop; what remains of the twin difference puts the bed's own "
-                   "share at \\BedsBedSdMm~mm (sd).")
-    out.append("The beds' surface heights $y_{\\mathrm{sup}}$ differ by \\BedsYsupSdMm~mm (sd) and the "
-               "contact times by \\BedsContactSdMs~ms. About a quadratic trend in density, \\dpen{} "
-               "scatters by \\BedsTrendSharedMm~mm on the shared bed and by \\BedsTrendIndependentMm~mm "
-               "on a bed per drop.")
-    worse = [label for model, (label, _) in MODEL_TEX.items()
-             if _boot(bootstrap, "independent", model, "r2")["high"] < 0]
+                   "\\BedsChaosSdMm~mm per drop at these densities, so two drops on one bed would differ by "
+                   "\\BedsChaosPairSdMm~mm (sd).")
+        if summary["bed_sd_m"] > 0:
+            out.append("What the twins add to that puts the bed's own share at \\BedsBedSdMm~mm (sd).")
+        else:
+            out.append("The twins differ by no more than that: beyond the mean shift, the bed adds no "
+                       "scatter to \\dpen{} that the replicate drops can resolve.")
+    trend_shared, trend_own = summary["trend_residual_sd_shared_m"], summary["trend_residual_sd_independent_m"]
+    trend_word = ("is no noisier" if trend_own <= 1.2 * trend_shared else "is noisier")
+    out.append("About a quadratic trend in density, \\dpen{} scatters by \\BedsTrendSharedMm~mm on the "
+               f"shared bed and by \\BedsTrendIndependentMm~mm on a bed per drop: the label {trend_word} "
+               "with a bed per drop. The beds' highest grain tops $y_{\\mathrm{sup}}$ differ by "
+               "\\BedsYsupSdMm~mm (sd), and the contact times by \\BedsContactSdMs~ms: the surface "
+               "under the release point differs from bed to bed.")
+    worse = [model for model in MODEL_TEX if _boot(bootstrap, "independent", model, "r2")["high"] < 0]
     out.append("With the same \\BedsRepeats\\,$\\times$\\,\\BedsSplits-fold splits and the same "
                "hyperparameters, the out-of-fold $R^2$ goes from \\BedsRidgeRTwoShared{} to "
                "\\BedsRidgeRTwoIndependent{} for Ridge and from \\BedsRandomForestRTwoShared{} to "
                "\\BedsRandomForestRTwoIndependent{} for the Random Forest "
-               "(Table~\\ref{tab:independent-beds}).")
-    out.append("The differences' \\BedsConfidencePercent\\,\\% bootstrap intervals over the twins are "
-               "[\\BedsRidgeRTwoDiffBootLow, \\BedsRidgeRTwoDiffBootHigh] and "
-               "[\\BedsRandomForestRTwoDiffBootLow, \\BedsRandomForestRTwoDiffBootHigh].")
+               "(Table~\\ref{tab:independent-beds}); the \\BedsConfidencePercent\\,\\% bootstrap intervals "
+               "of the change over the twins are [\\BedsRidgeRTwoDiffBootLow, \\BedsRidgeRTwoDiffBootHigh] "
+               "and [\\BedsRandomForestRTwoDiffBootLow, \\BedsRandomForestRTwoDiffBootHigh].")
     if len(worse) == len(MODEL_TEX):
-        out.append("Both intervals lie below zero: the single bed flatters the paper's scores.")
+        out.append("Both lie below zero.")
     elif worse:
-        out.append(f"Only the {worse[0]} interval lies below zero; the other includes no change.")
+        out.append(f"The {MODEL_NAMES_TEXT[worse[0]]} interval lies below zero; the other includes no change.")
     else:
-        out.append("Both include no change: with \\BedsN{} twins the single bed does not measurably "
-                   "flatter the paper's scores.")
-    out.append("The paper's $y$ is the intruder's absolute height, which on independent beds also "
-               "carries the height of each bed's surface. Measured from the bed's own surface "
-               "(known before the drop), it gives $R^2$ \\BedsRidgeRTwoSurface{} (Ridge) and "
-               "\\BedsRandomForestRTwoSurface{} (Random Forest); intervals of the change from the "
-               "shared bed [\\BedsRidgeRTwoSurfaceDiffBootLow, \\BedsRidgeRTwoSurfaceDiffBootHigh] and "
-               "[\\BedsRandomForestRTwoSurfaceDiffBootLow, \\BedsRandomForestRTwoSurfaceDiffBootHigh].")
+        out.append(f"Both include no change at \\BedsN{{}} twins.")
+    table = ranking.set_index(["campaign", "feature"])["abs_pearson_r"]
+    fallen = [c for c in FEATURE_COLUMNS if table[("shared", c)] - table[("independent", c)] > 0.2]
+    if fallen and trend_word == "is no noisier":
+        listed = ", ".join(f"\\Feat{FEATURE_MACRO[c]}{{}} from \\BedsAbsRShared{FEATURE_MACRO[c]}{{}} to "
+                           f"\\BedsAbsRIndependent{FEATURE_MACRO[c]}{{}}" for c in fallen)
+        out.append("It is the features that change, not the label: the correlation with \\dpen{} falls for "
+                   f"{listed} (Table~\\ref{{tab:independent-beds-ranking}}). A reading consistent with "
+                   "this: on one bed, intruders of similar mass meet the same grains and drift and brake "
+                   "alike, so these features track the mass; on fresh beds they also record which grains "
+                   "were met.")
+    if all(_score(scores, "surface", m, "r2")["mean"] <= _score(scores, "independent", m, "r2")["mean"]
+           for m in MODEL_TEX):
+        out.append("Measuring $y$ from each bed's $y_{\\mathrm{sup}}$ instead of the absolute height does "
+                   "not help ($R^2$ \\BedsRidgeRTwoSurface{} and \\BedsRandomForestRTwoSurface{}): the highest "
+                   "grain is not the grain the intruder meets.")
+    else:
+        out.append("Measuring $y$ from each bed's $y_{\\mathrm{sup}}$ instead of the absolute height gives "
+                   "$R^2$ \\BedsRidgeRTwoSurface{} (Ridge) and \\BedsRandomForestRTwoSurface{} (Random Forest).")
     top = {c: _top_feature(ranking, c, "rank_rf_impurity") for c in ("shared", "independent")}
     if top["shared"] == top["independent"]:
-        out.append(f"The feature ranking holds: {top['shared']} carries most of the forest's "
-                   "importance on both (Table~\\ref{tab:independent-beds-ranking}).")
+        out.append(f"The forest relies most on {top['shared']} on both.")
     else:
-        out.append(f"The feature ranking changes: the forest relies most on {top['shared']} on the "
-                   f"shared bed and on {top['independent']} on a bed per drop "
-                   "(Table~\\ref{tab:independent-beds-ranking}).")
+        out.append(f"The forest relies most on {top['shared']} on the shared bed and on "
+                   f"{top['independent']} on a bed per drop.")
+    if worse:
+        out.append("So the paper's scores hold for drops onto one bed; for a new bed, which is what a "
+                   "prediction in practice faces, they are lower, and the features' ranking is in part "
+                   "a property of the one bed.")
+    else:
+        out.append("So at this size the paper's single bed does not measurably flatter its scores.")
     return " ".join(out) + "\n"
 
 
 def write_beds_tex(summary: Mapping, scores: pd.DataFrame, bootstrap: pd.DataFrame, ranking: pd.DataFrame,
                    outputs: Mapping[str, str | Path]) -> None:
     texts = {
-        "beyond_beds_numbers": beds_macros(summary, scores, bootstrap).render(),
+        "beyond_beds_numbers": beds_macros(summary, scores, bootstrap, ranking).render(),
         "beyond_beds_table": scores_table(summary, scores, bootstrap),
         "beyond_beds_ranking": ranking_table(summary, ranking),
         "beyond_beds_text": beds_paragraph(summary, scores, bootstrap, ranking),
