@@ -117,6 +117,10 @@ def label_scatter(paired: pd.DataFrame, chaos_sd_m: float | None) -> dict:
         "bed_y_sup_sd_m": float(np.std(paired["bed_y_sup_m"], ddof=1)) if n > 1 else math.nan,
         "bed_y_sup_range_m": float(np.ptp(paired["bed_y_sup_m"])),
         "contact_time_sd_independent_s": float(np.nanstd(paired["independent_contact_time_geometric_s"], ddof=1)),
+        "contact_time_mean_independent_s": float(np.nanmean(paired["independent_contact_time_geometric_s"])),
+        "contact_time_min_independent_s": float(np.nanmin(paired["independent_contact_time_geometric_s"])),
+        "contact_time_max_independent_s": float(np.nanmax(paired["independent_contact_time_geometric_s"])),
+        "contact_time_mean_shared_s": float(np.nanmean(paired["shared_contact_time_geometric_s"])),
         "chaos_sd_m": chaos_sd_m,
     }
     if chaos_sd_m is not None and np.isfinite(sd):
