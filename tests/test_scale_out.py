@@ -107,7 +107,7 @@ def test_sacct_shows_the_settle_and_every_drop_as_completed_slurm_jobs(slurm_run
     keys = sorted(drops.Comment.str.extract(r"^rule_drop_wildcards_([\d.]+)$")[0])
     assert set(drops.AllocCPUS) == {"1"}  # serial drops: one CPU each
     assert keys == sorted(campaign_keys(out))
-    assert (mine.Comment == "rule_settle_bed").sum() == 1
+    assert (mine.Comment == "rule_settle_bed_wildcards_bed").sum() == 1  # the shared bed's {bed_dir}
     assert set(mine.Comment.str.extract(r"^rule_([a-z_]+?)(?:_wildcards_.*)?$")[0]) == {
         "sample_densities", "settle_bed", "drop", "parse_trajectory", "build_dataset"}
     assert set(mine.State) == {"COMPLETED"}, mine
@@ -151,7 +151,7 @@ def test_a_drop_with_two_mpi_ranks_runs_as_one_slurm_job_of_two_tasks(cluster, s
     snakemake(tmp_path, f"results/mpi/drops/rho_{key}/stop.json", "--profile", str(profile),
               env=cluster.env, configfiles=(REDUCED, mpi))
     jobs = sacct_jobs(cluster, since)
-    assert sorted(jobs.Comment) == [f"rule_drop_wildcards_{key}", "rule_settle_bed"], jobs
+    assert sorted(jobs.Comment) == [f"rule_drop_wildcards_{key}", "rule_settle_bed_wildcards_bed"], jobs
     # Two tasks of one CPU each (sacct reports no task count for the allocation itself).
     assert set(jobs.State) == {"COMPLETED"} and set(jobs.AllocCPUS) == {"2"}, jobs
     for log in (tmp_path / "results/mpi/logs/bed/settle.log", tmp_path / f"results/mpi/logs/drops/rho_{key}.log"):
