@@ -29,6 +29,8 @@ BED_COUNT = int(CAMPAIGN["bed_id"].max()) + 1
 BED_DIRS = [bed_dir(k, BED_COUNT) for k in range(BED_COUNT)]
 BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
 MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
+# The config sections LIGGGHTS reads: params of the settle and of the drops.
+SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
 
 
 def bed_of_drop(wildcards):
@@ -77,7 +79,7 @@ def settle_settings(wildcards):
     """Params of settle_bed: the simulation sections (not the drops' time step, which does not
     change a bed) with the bed's own seed (a shared bed keeps bed.seed, penetration/beds.py)."""
     return settle_settings_of_bed(
-        config_sections("liggghts", "bed", "material", "simulation", omit=["simulation.drop_timestep_s"]),
+        config_sections(*SIMULATION_SECTIONS, omit=["simulation.drop_timestep_s"]),
         bed_id_of_dir(wildcards.bed_dir), BED_COUNT)
 
 

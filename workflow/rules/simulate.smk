@@ -1,7 +1,4 @@
-# Simulation: draw the densities, settle the bed once, drop the intruder once per density.
-
-SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
-
+# Simulation: draw the densities, settle each bed once (one for the paper), drop the intruder once per density.
 
 rule sample_densities:
     output:
@@ -11,7 +8,7 @@ rule sample_densities:
     log:
         f"{RESULTS}/logs/sample_densities.log",
     input:
-        code=package_files("campaign", "runtime"),
+        code=package_files("campaign", "beds", "runtime"),
     resources:
         runtime=5,
         mem_mb=500,
