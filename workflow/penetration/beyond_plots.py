@@ -32,6 +32,11 @@ def _mm_axes(ax, x=True, y=True):
         set_axis_scale(ax.yaxis, MM_PER_M)
 
 
+def _interval(ax, x: float, centre: float, low: float, high: float, **style) -> None:
+    """One marker at (x, centre) with a bar from low to high (an interval, not a symmetric error)."""
+    ax.errorbar([x], [centre], yerr=[[centre - low], [high - centre]], capsize=3, **style)
+
+
 def _panel_label(ax, letter: str) -> None:
     ax.text(-0.02, 1.02, f"({letter})", transform=ax.transAxes, ha="right", va="bottom",
             fontweight="bold")
@@ -217,18 +222,15 @@ def uncertainty_figure(bootstrap: pd.DataFrame, folds: pd.DataFrame, kfold: pd.D
     rng = np.random.default_rng(0)
     for k, name in enumerate(ORDER):
         row = bootstrap[(bootstrap["model"] == name) & (bootstrap["metric"] == "r2")].iloc[0]
-        ax_ci.errorbar([k - 0.17], [row["estimate"]],
-                       yerr=[[row["estimate"] - row["low"]], [row["high"] - row["estimate"]]],
-                       fmt=MARKERS[name], color=COLOURS[name], capsize=3, markersize=5,
-                       label="test split, bootstrap" if k == 0 else None)
+        _interval(ax_ci, k - 0.17, row["estimate"], row["low"], row["high"],
+                  fmt=MARKERS[name], color=COLOURS[name], markersize=5,
+                  label="test split, bootstrap" if k == 0 else None)
         values = folds.loc[folds["model"] == name, "r2"].to_numpy(float)
         ax_ci.scatter(k + 0.17 + rng.uniform(-0.06, 0.06, len(values)), values, s=5,
                       color=COLOURS[name], alpha=0.45, linewidths=0)
         summary = kfold[(kfold["model"] == name) & (kfold["metric"] == "r2")].iloc[0]
-        ax_ci.errorbar([k + 0.17], [summary["mean"]],
-                       yerr=[[summary["mean"] - summary["low"]], [summary["high"] - summary["mean"]]],
-                       fmt="_", color="k", capsize=3, markersize=10,
-                       label="repeated K-fold" if k == 0 else None)
+        _interval(ax_ci, k + 0.17, summary["mean"], summary["low"], summary["high"],
+                  fmt="_", color="k", markersize=10, label="repeated K-fold" if k == 0 else None)
     _ceiling_band(ax_ci, noise, "r2")
     ax_ci.set_xticks(range(len(ORDER)), [NAMES[n].replace("–", "–\n") for n in ORDER])
     ax_ci.set_ylabel("$R^2$")
@@ -281,16 +283,13 @@ def noise_floor_figure(members: pd.DataFrame | None, drops: pd.DataFrame, noise:
 
     for k, name in enumerate(ORDER):
         row = bootstrap[(bootstrap["model"] == name) & (bootstrap["metric"] == "rmse_m")].iloc[0]
-        ax_rmse.errorbar([k - 0.15], [row["estimate"]],
-                         yerr=[[row["estimate"] - row["low"]], [row["high"] - row["estimate"]]],
-                         fmt=MARKERS[name], color=COLOURS[name], capsize=3, markersize=5,
-                         label="test split, bootstrap" if k == 0 else None)
+        _interval(ax_rmse, k - 0.15, row["estimate"], row["low"], row["high"],
+                  fmt=MARKERS[name], color=COLOURS[name], markersize=5,
+                  label="test split, bootstrap" if k == 0 else None)
         summary = kfold[(kfold["model"] == name) & (kfold["metric"] == "rmse_m")].iloc[0]
-        ax_rmse.errorbar([k + 0.15], [summary["mean"]],
-                         yerr=[[summary["mean"] - summary["low"]],
-                               [summary["high"] - summary["mean"]]],
-                         fmt=MARKERS[name], mfc="white", color=COLOURS[name], capsize=3,
-                         markersize=5, label="repeated K-fold" if k == 0 else None)
+        _interval(ax_rmse, k + 0.15, summary["mean"], summary["low"], summary["high"],
+                  fmt=MARKERS[name], mfc="white", color=COLOURS[name], markersize=5,
+                  label="repeated K-fold" if k == 0 else None)
     _ceiling_band(ax_rmse, noise, "rmse", label="RMSE floor (chaos)")
     oracle = noise.get("density_oracle")
     if oracle:
@@ -362,10 +361,8 @@ def independent_beds_figure(paired: pd.DataFrame, scores: pd.DataFrame, summary:
             for k, model in enumerate(models_shown):
                 row = scores[(scores["campaign"] == campaign) & (scores["model"] == model)
                              & (scores["metric"] == metric)].iloc[0]
-                ax.errorbar([k + offset], [row["mean"]],
-                            yerr=[[row["mean"] - row["low"]], [row["high"] - row["mean"]]],
-                            fmt=style["marker"], color=style["color"], capsize=3, markersize=5,
-                            label=style["label"] if k == 0 else None)
+                _interval(ax, k + offset, row["mean"], row["low"], row["high"], fmt=style["marker"],
+                          color=style["color"], markersize=5, label=style["label"] if k == 0 else None)
         ax.set_xticks(range(len(models_shown)), [NAMES[m] for m in models_shown])
         ax.set_xlim(-0.6, len(models_shown) - 0.4)
         ax.set_ylabel(label)
