@@ -456,6 +456,7 @@ def fit_window(
     random_state = int(models_config["random_state"])
     table = window_table(drops, features, window_s, feature_columns).set_index("drop_id")
     bed_of_drop = table["bed_id"].to_dict() if "bed_id" in table else None
+    by_bed = bed_of_drop is not None and beds_shared_by_several(list(bed_of_drop.values()))
     train_ids, test_ids = split_drop_ids(table.index, float(models_config["test_fraction"]),
                                          int(models_config["split_seed"]), bed_of_drop)
     train, test = table.loc[train_ids], table.loc[test_ids]
@@ -503,8 +504,7 @@ def fit_window(
         "n_train": int(len(train)),
         "n_test": int(len(test)),
         "beds": int(table["bed_id"].nunique()) if bed_of_drop is not None else 1,
-        "split": "by bed" if beds_shared_by_several(list(bed_of_drop.values()) if bed_of_drop else None)
-                 else "by drop",
+        "split": "by bed" if by_bed else "by drop",
         "features": feature_columns,
         "models": model_metrics,
     }
