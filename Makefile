@@ -12,7 +12,7 @@ APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended te
                 openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report test unit integration dryrun lint rulegraph status adopt verify bench independent-beds config-docs config-file
+.PHONY: all help setup apt venv demo report test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
 
 # One line instead of Snakemake's traceback when CONFIG names no readable file.
 config-file:
@@ -80,7 +80,10 @@ adopt: setup ## After a fresh clone: mark the shipped results/ as current (git d
 	  $(SNAKEMAKE) --configfile $(INDEPENDENT) --touch -j1 --quiet; fi
 	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
 
-verify: config-file ## Rerun VERIFY_DROPS (2) shipped drops at random; check they are bit-identical
+records: config-file ## Record (sha256, size) finished drops and beds that have no integrity record, after checking their files
+	$(PYTHON) workflow/tools/records.py --configfile $(CONFIG)
+
+verify: config-file ## Rerun VERIFY_DROPS (2) shipped drops at random; check them against their integrity records
 	$(PYTHON) workflow/tools/verify.py --configfile $(CONFIG) --drops $(or $(VERIFY_DROPS),2) \
 	    $(if $(VERIFY_SEED),--seed $(VERIFY_SEED)) --jobs $(JOBS)
 

@@ -1,7 +1,6 @@
 """Shared and independent beds (penetration/simulation/beds.py) and the LIGGGHTS seeds of each bed."""
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
@@ -99,27 +98,3 @@ def test_the_shipped_bed_keeps_its_seeds():
     bed = {"seed": 15485863, "grain_diameter_mean_m": 0.002, "grain_diameter_relative_spread": 0.1,
            "size_classes": 11, "grain_density_kg_m3": 30.0}
     assert liggghts_seeds(bed) == shipped
-
-
-def _settled_bed(folder, grains=3):
-    folder.mkdir(parents=True)
-    (folder / "bed.restart").write_bytes(b"LIGGGHTS restart")
-    (folder / "grains.csv").write_text("id,x_m,y_m,radius_m\n" + "".join(f"{i},0.01,0.02,0.001\n" for i in range(1, grains + 1)))
-    (folder / "bed.json").write_text(json.dumps({"y_sup_m": 0.1, "grain_count": grains, "box_x_m": 0.1, "box_y_m": 0.2}))
-
-
-@pytest.mark.parametrize("damage, says", [
-    (lambda f: (f / "bed.json").write_text((f / "bed.json").read_text()[:30]), "bed.json: not valid JSON (line 1 column"),
-    (lambda f: (f / "bed.restart").unlink(), "bed.restart is missing"),
-    (lambda f: (f / "bed.restart").write_bytes(b""), "bed.restart is empty"),
-    (lambda f: (f / "grains.csv").write_text("id,x_m,y_m,radius_m\n1,0.01,0.02,0.001\n"), "grains.csv: 1 complete rows of the 3 grains"),
-    (lambda f: (f / "grains.csv").write_text(""), "grains.csv: empty, no header"),
-    (lambda f: (f / "bed.json").write_text('{"y_sup_m": "high"}'), "bed.json: no number for y_sup_m, grain_count"),
-])
-def test_a_damaged_bed_is_named_before_any_job(tmp_path, damage, says):
-    folder = tmp_path / "bed"
-    _settled_bed(folder)
-    assert beds.bed_damage(folder) is None
-    assert beds.bed_damage(tmp_path / "not_settled_yet") is None
-    damage(folder)
-    assert says in beds.bed_damage(folder)

@@ -7,7 +7,8 @@ import threading
 import time
 from pathlib import Path
 
-from penetration.simulation import liggghts
+from penetration.runtime import RECORD_NAME
+from penetration.simulation import liggghts, records
 import pytest
 
 pytestmark = pytest.mark.unit
@@ -29,10 +30,13 @@ def test_decks_are_copied_into_the_run_folder_before_liggghts_starts(tmp_path):
     assert ["-var", "common_file", str(tmp_path / "deck.common.in")] == command[5:8]
 
 
-def test_drop_output_names_are_those_of_the_drop_rule():
+def test_output_names_of_drop_and_settle_are_those_of_their_rules_and_records():
     rule_text = (Path(liggghts.__file__).parents[2] / "rules" / "simulate.smk").read_text()
-    for name in liggghts.DROP_OUTPUT_NAMES.values():
-        assert f"rho_{{{{density_key}}}}/{name}" in rule_text, name
+    for name in [*liggghts.DROP_OUTPUT_NAMES.values(), RECORD_NAME]:
+        assert f"rho_{{{{density_key}}}}/{name}\"" in rule_text, name
+    for name in [*records.BED_FILES, RECORD_NAME]:
+        assert f"{{{{bed_dir}}}}/{name}\"" in rule_text, name
+    assert set(records.DROP_FILES) == set(liggghts.DROP_OUTPUT_NAMES.values())
 
 
 @pytest.mark.parametrize("signal_number", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])

@@ -173,9 +173,7 @@ def test_a_drop_on_two_ranks_follows_the_serial_drop(reduced_run, tmp_path):
     local = workdir / config["results_dir"]
     key = campaign_keys(local)[0]
     config = load_config(REDUCED, overrides={"liggghts": {"mpi_ranks": 2}})
-    outputs = {k: tmp_path / n for k, n in {"trajectory": "trajectory.txt", "blocks": "blocks.txt",
-               "snapshot_mid": "snapshot_050ms.csv", "snapshot_final": "snapshot_final.csv",
-               "stop": "stop.json"}.items()}
+    outputs = liggghts.drop_outputs(tmp_path)
     record = liggghts.drop(config, float(key), local / "bed" / "bed.restart", local / "bed" / "grains.csv",
                            json.loads((local / "bed" / "bed.json").read_text()), outputs, tmp_path / "drop.log")
     log = (tmp_path / "drop.log").read_text()

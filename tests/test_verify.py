@@ -1,7 +1,9 @@
-"""make verify's comparison: byte equality of every drop output, stop record without wall time."""
+"""make verify's comparison: every rerun output against the shipped drop's integrity record,
+the stop record field by field without the wall time."""
 import json
 
 from penetration.operations import verify
+from penetration.runtime import MalformedFileError, RECORD_NAME, write_record
 import pytest
 
 pytestmark = pytest.mark.unit
@@ -12,6 +14,7 @@ def _drop(folder, trajectory="step time\n0 0.0\n", wall=90.0, blocks=5, **extra)
     for name in verify.COMPARED_FILES:
         (folder / name).write_text(trajectory if name == "trajectory.txt" else f"{name}\n")
     (folder / "stop.json").write_text(json.dumps({"blocks_run": blocks, "wall_time_s": wall, **extra}))
+    write_record(folder, [*verify.COMPARED_FILES, "stop.json"], {}, "test")
     return folder
 
 
@@ -43,3 +46,13 @@ def test_a_field_added_to_the_stop_record_since_is_reported_not_failed(tmp_path)
     assert all(r["identical"] for r in rows)
     assert rows[-1]["new_fields"] == ["timestep_s"]
     assert "not in the shipped record: timestep_s" in verify.format_rows("10.000", rows)[-1]
+
+
+def test_the_rerun_is_compared_with_the_record_not_with_a_shipped_file_changed_since(tmp_path):
+    shipped, rerun = _drop(tmp_path / "a"), _drop(tmp_path / "b")
+    (shipped / "blocks.txt").write_text("blocks.TXT\n")  # same size, other bytes
+    with pytest.raises(MalformedFileError, match=r"shipped drop changed since it was recorded: .*blocks.txt: sha256"):
+        verify.compare_drop(shipped, rerun)
+    (shipped / RECORD_NAME).unlink()
+    with pytest.raises(MalformedFileError, match="no integrity record to verify against"):
+        verify.shipped_record(shipped)

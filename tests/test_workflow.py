@@ -19,6 +19,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from penetration.runtime import RECORD_NAME
 from penetration.simulation import liggghts
 from penetration.analysis import trajectory
 from penetration.config import load_config
@@ -226,8 +227,7 @@ def test_a_density_target_that_is_not_a_plain_number_is_refused(reduced_run, tar
 def test_a_failing_liggghts_run_reports_its_error_and_leaves_nothing(reduced_run, tmp_path):
     workdir, config = reduced_run
     out = results(workdir, config)
-    outputs = {k: tmp_path / "drop" / n for k, n in {"trajectory": "trajectory.txt", "blocks": "blocks.txt",
-               "snapshot_mid": "s50.csv", "snapshot_final": "sf.csv", "stop": "stop.json"}.items()}
+    outputs = liggghts.drop_outputs(tmp_path / "drop")
     meta = json.loads((out / "bed" / "bed.json").read_text())
     with pytest.raises(liggghts.LiggghtsError, match=r"ERROR.*(restart|open)"):
         liggghts.drop(config, 20.0, tmp_path / "missing.restart", out / "bed" / "grains.csv", meta, outputs,
@@ -251,27 +251,69 @@ def test_a_damaged_bed_is_refused_before_any_job_and_no_drop_is_lost(reduced_run
         meta.write_text(text)
         os.utime(meta, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
     assert result.returncode != 0
-    assert f"damaged bed: {config['results_dir']}/bed/bed.json: not valid JSON" in result.stdout + result.stderr
+    assert f"damaged bed: {config['results_dir']}/bed/bed.json: 120 bytes, the record says" in result.stdout + result.stderr
     after = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in keys}
     assert after == before, "a finished drop was touched"
 
 
+def _change_one_digit(path: Path) -> None:
+    """The last digit of the file one higher (9 excepted): same size, so only the digest tells."""
+    data = bytearray(path.read_bytes())
+    i = max(i for i, b in enumerate(data) if chr(b) in "012345678")
+    data[i] += 1
+    path.write_bytes(bytes(data))
+
+
 @pytest.mark.e2e
-def test_a_damaged_stop_record_is_refused_before_any_job_naming_the_drop(reduced_run):
+def test_a_drop_that_differs_from_its_record_is_rerun_alone_and_comes_back_identical(reduced_run):
     workdir, config = reduced_run
     out = results(workdir, config)
-    key = pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key[2]
-    stop = out / "drops" / f"rho_{key}" / "stop.json"
-    text, stamp = stop.read_text(), stop.stat()
+    keys = list(pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key)
+    victim = out / "drops" / f"rho_{keys[2]}"
+    shipped = {name: (victim / name).read_bytes() for name in (*liggghts.DROP_OUTPUT_NAMES.values(), RECORD_NAME)}
+    before = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in keys if k != keys[2]}
+
+    stop, stop_stamp = victim / "stop.json", (victim / "stop.json").stat()
+    stop.write_text(shipped["stop.json"].decode()[:40])  # truncated: planned for a rerun, not refused
+    result = snakemake(workdir, "-n")
+    stop.write_bytes(shipped["stop.json"])
+    os.utime(stop, ns=(stop_stamp.st_atime_ns, stop_stamp.st_mtime_ns))
+    assert planned_jobs(result.stdout).get("drop") == 1, result.stdout
+    assert f"damaged drop rho_{keys[2]}: {config['results_dir']}/drops/rho_{keys[2]}/stop.json: 40 bytes" in result.stderr
+
+    _change_one_digit(victim / "trajectory.txt")  # the silent case: still parses, still plausible
+    result = snakemake(workdir, "-n")
+    jobs = planned_jobs(result.stdout)
+    assert jobs.get("drop") == 1 and "settle_bed" not in jobs, jobs
+    assert f"trajectory.txt: sha256 " in result.stderr and "(same size); it is run again" in result.stderr
+    snakemake(workdir, "-j2")
+    simulated = [name for name in shipped if name not in ("stop.json", RECORD_NAME)]  # these hold the wall time
+    for name in simulated:
+        assert (victim / name).read_bytes() == shipped[name], f"{name} of the rerun differs from the first run"
+    new_record, old_record = json.loads((victim / RECORD_NAME).read_text()), json.loads(shipped[RECORD_NAME])
+    assert {n: new_record["files"][n] for n in simulated} == {n: old_record["files"][n] for n in simulated}
+    assert not (victim / "integrity.json.damaged").exists()
+    after = {k: (out / "drops" / f"rho_{k}" / "stop.json").stat().st_mtime_ns for k in before}
+    assert after == before, "a drop that was not damaged was rerun"
+    assert "Nothing to be done" in snakemake(workdir, "-n").stdout
+
+
+@pytest.mark.e2e
+def test_a_finished_drop_without_a_record_is_refused_naming_it(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    key = pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key[3]
+    record = out / "drops" / f"rho_{key}" / RECORD_NAME
+    hidden = record.with_name("integrity.json.hidden")
+    record.rename(hidden)
     try:
-        stop.write_text(text[:40])
         result = snakemake(workdir, "-n", check=False)
     finally:
-        stop.write_text(text)
-        os.utime(stop, ns=(stamp.st_atime_ns, stamp.st_mtime_ns))
+        hidden.rename(record)
     assert result.returncode != 0
     said = result.stdout + result.stderr  # Snakemake prints a dry run's errors to stdout
-    assert f"damaged drop {key}: {config['results_dir']}/drops/rho_{key}/stop.json: not valid JSON" in said
+    assert f"1 finished drops have no integrity record (rho_{key} in {config['results_dir']}/drops/)" in said
+    assert "`make records CONFIG=<this config>` records them" in said
 
 
 @pytest.mark.e2e
@@ -305,7 +347,8 @@ def test_a_killed_drop_is_rerun_alone_and_nothing_else_is_lost(reduced_run):
     deadline = time.time() + 120
     while time.time() < deadline and "DROP_INTRUDER count" not in (log.read_text() if log.exists() else ""):
         time.sleep(0.5)
-    killed = subprocess.run(["pkill", "-KILL", "-f", f"liggghts -in .*rho_{victim}.log"]).returncode
+    # Only this test's LIGGGHTS: its command line names this run's own log file.
+    killed = subprocess.run(["pkill", "-KILL", "-f", f"liggghts -in .* -log {log.resolve()}"]).returncode
     job.wait(timeout=300)
     assert killed == 0, "no LIGGGHTS process found to kill"
     assert job.returncode != 0

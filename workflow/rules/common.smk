@@ -12,10 +12,10 @@ PACKAGE_PARENT = Path(workflow.basedir) / "workflow"
 sys.path.insert(0, str(PACKAGE_PARENT))
 os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PACKAGE_PARENT), os.environ.get("PYTHONPATH")]))
 
-from penetration.analysis.dataset import load_stop
 from penetration.code_inputs import closure as import_closure
-from penetration.runtime import MalformedFileError
-from penetration.simulation.beds import BED_DIR_PATTERN, assign_beds, bed_damage, bed_dir, bed_id_of_dir
+from penetration.simulation.beds import BED_DIR_PATTERN, assign_beds, bed_dir, bed_id_of_dir
+from penetration.runtime import RECORD_NAME, SET_ASIDE_RECORD_NAME
+from penetration.simulation.records import DROP_FILES, bed_damage, record_state
 from penetration.simulation.beds import settle_settings as settle_settings_of_bed
 from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
@@ -40,7 +40,7 @@ BED_COUNT = int(CAMPAIGN["bed_id"].max()) + 1
 BED_DIRS = [bed_dir(k, BED_COUNT) for k in range(BED_COUNT)]
 BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
 # A damaged bed is refused before any job is planned: Snakemake would re-settle it and delete
-# every finished drop on it (simulation/beds.py). Only while planning: a cluster job parses
+# every finished drop on it (simulation/records.py). Only while planning: a cluster job parses
 # this file too, and may do so while another job is moving a new bed's files into place.
 for _bed_dir in BED_DIRS if workflow.is_main_process else []:
     _damage = bed_damage(Path(RESULTS) / _bed_dir)
@@ -50,18 +50,30 @@ for _bed_dir in BED_DIRS if workflow.is_main_process else []:
             f"{RESULTS}/{_bed_dir}/ and rerun (the settle is seeded, so the same bed comes back; "
             f"the drops on it then rerun too)."
         )
-# Likewise a finished drop whose stop record does not parse: refused with the drop named, before
-# any job (a drop missing an output is simply rerun, since rule all asks for every output).
-for _key in DENSITY_KEYS if workflow.is_main_process else []:
-    _stop = Path(RESULTS) / "drops" / f"rho_{_key}" / "stop.json"
-    try:
-        if _stop.exists():
-            load_stop(_stop)
-    except MalformedFileError as _error:
-        raise WorkflowError(
-            f"damaged drop {_key}: {_error}. No job was started. To run this drop again, delete "
-            f"{_stop.parent}/ and rerun."
-        )
+# A finished drop whose files differ from its integrity record is run again, alone: its record
+# (an output of the drop) is set aside as integrity.json.damaged, so Snakemake finds it missing
+# and plans that drop; the readers still check the files against it. Nothing is moved or
+# deleted but the record, which goes back if the files are restored before the drop runs. A
+# drop with every output but no record is refused: it predates the records (`make records`)
+# or its record was deleted.
+_unrecorded = []
+for _folder in sorted(Path(RESULTS, "drops").glob("rho_*")) if workflow.is_main_process else []:
+    _state, _differences = record_state(_folder, DROP_FILES)
+    _record, _set_aside = _folder / RECORD_NAME, _folder / SET_ASIDE_RECORD_NAME
+    if _state == "differs":
+        print(f"damaged drop {_folder.name}: {_differences[0]}; it is run again", file=sys.stderr)
+        if _record.exists():
+            os.replace(_record, _set_aside)
+    elif _state == "matches" and _set_aside.exists() and not _record.exists():
+        os.replace(_set_aside, _record)
+    elif _state == "unrecorded":
+        _unrecorded.append(_folder.name)
+if _unrecorded:
+    raise WorkflowError(
+        f"{len(_unrecorded)} finished drops have no integrity record ({', '.join(_unrecorded[:3])}"
+        f"{', ...' if len(_unrecorded) > 3 else ''} in {RESULTS}/drops/). No job was started. If their files are "
+        f"the drops' own, `make records CONFIG=<this config>` records them; otherwise delete those folders to rerun them."
+    )
 MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
 # The config sections LIGGGHTS reads: params of the settle and of the drops.
 SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")

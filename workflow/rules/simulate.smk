@@ -28,6 +28,8 @@ rule settle_bed:
         restart=f"{RESULTS}/{{bed_dir}}/bed.restart",
         grains=f"{RESULTS}/{{bed_dir}}/grains.csv",
         meta=f"{RESULTS}/{{bed_dir}}/bed.json",
+        # Written last: sha256 and size of the three, checked by every reader of the bed.
+        integrity=f"{RESULTS}/{{bed_dir}}/integrity.json",
     log:
         liggghts=f"{RESULTS}/logs/{{bed_dir}}/settle.log",
         runner=f"{RESULTS}/logs/{{bed_dir}}/settle.runner.log",
@@ -55,6 +57,8 @@ rule drop:
         snapshot_mid=f"{RESULTS}/drops/rho_{{density_key}}/snapshot_050ms.csv",
         snapshot_final=f"{RESULTS}/drops/rho_{{density_key}}/snapshot_final.csv",
         stop=f"{RESULTS}/drops/rho_{{density_key}}/stop.json",
+        # Written last: sha256 and size of the five, checked by every reader of the drop.
+        integrity=f"{RESULTS}/drops/rho_{{density_key}}/integrity.json",
     log:
         liggghts=f"{RESULTS}/logs/drops/rho_{{density_key}}.log",
         runner=f"{RESULTS}/logs/drops/rho_{{density_key}}.runner.log",

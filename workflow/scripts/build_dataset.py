@@ -4,7 +4,7 @@ import pandas as pd
 from penetration.analysis import dataset
 from penetration.analysis import trajectory
 from penetration.simulation.beds import bed_id_of_dir
-from penetration.runtime import atomic_path, logged, read_json, write_json
+from penetration.runtime import atomic_path, logged, read_csv, read_json, write_json
 
 
 def main(snakemake):
@@ -12,7 +12,7 @@ def main(snakemake):
         campaign = pd.read_csv(snakemake.input.campaign, dtype={"density_key": str})
         trajectories = {dataset.density_key_of_path(p): trajectory.read(p) for p in snakemake.input.trajectories}
         stops = {dataset.density_key_of_path(p): dataset.load_stop(p) for p in snakemake.input.stops}
-        beds = {bed_id_of_dir(folder): (pd.read_csv(grains), read_json(meta))
+        beds = {bed_id_of_dir(folder): (read_csv(grains), read_json(meta))
                 for folder, grains, meta in zip(snakemake.params.bed_dirs, snakemake.input.grains, snakemake.input.beds)}
         drops, features, summary = dataset.build(campaign, trajectories, stops, beds, snakemake.params.settings)
         for table, path in ((drops, snakemake.output.drops), (features, snakemake.output.features)):

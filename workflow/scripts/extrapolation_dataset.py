@@ -5,7 +5,7 @@ import pandas as pd
 from penetration.analysis import dataset
 from penetration.analysis import trajectory
 from penetration.simulation.campaign import density_key
-from penetration.runtime import atomic_path, logged, read_json
+from penetration.runtime import atomic_path, logged, read_csv, read_json
 
 
 def main(snakemake):
@@ -21,7 +21,7 @@ def main(snakemake):
         stops = {dataset.density_key_of_path(p): dataset.load_stop(p)
                  for p in snakemake.input.stops}
         # Drops outside the campaign table fall on bed 0 (penetration/simulation/beds.py).
-        bed_zero = (pd.read_csv(snakemake.input.grains), read_json(snakemake.input.bed))
+        bed_zero = (read_csv(snakemake.input.grains), read_json(snakemake.input.bed))
         drops, features, _ = dataset.build(extra, trajectories, stops, {0: bed_zero},
                                            snakemake.params.settings)
         for table, path in ((drops, snakemake.output.drops), (features, snakemake.output.features)):

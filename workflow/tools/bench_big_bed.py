@@ -136,9 +136,7 @@ def main() -> None:
                 grains_csv = out / "grains.csv"
                 out.mkdir()
                 bed_grains[["id", "x_m", "y_m", "radius_m"]].to_csv(grains_csv, index=False)
-                names = ("trajectory.txt", "blocks.txt", "s50.csv", "sf.csv", "stop.json")
-                outputs = dict(zip(("trajectory", "blocks", "snapshot_mid", "snapshot_final", "stop"),
-                                   (out / n for n in names)))
+                outputs = liggghts.drop_outputs(out)
                 log = out / "drop.log"
                 wall, cpu, error = timed(lambda: liggghts.drop(drop_cfg, args.density, bed_restart, grains_csv, meta,
                                                                outputs, log))

@@ -1,4 +1,4 @@
-"""Rerun a few shipped drops at random and check they are bit-identical to the shipped ones.
+"""Rerun a few shipped drops at random and check they are bit-identical to their integrity records.
 
     .venv/bin/python workflow/tools/verify.py [--drops 2] [--seed N] [--configfile config.yaml]
 
@@ -20,6 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.operations import verify  # noqa: E402
 from penetration.config import load_config  # noqa: E402
+from penetration.runtime import RECORD_NAME, MalformedFileError  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -32,13 +33,19 @@ def main(argv=None) -> int:
     config = load_config(args.configfile)
     results = Path(config["results_dir"])
     keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"].tolist()
-    shipped = [k for k in keys if (results / "drops" / f"rho_{k}" / "stop.json").exists()]
+    shipped = [k for k in keys if (results / "drops" / f"rho_{k}" / RECORD_NAME).exists()]
     if not shipped:
-        print(f"no finished drops under {results}/drops: nothing to verify", file=sys.stderr)
+        print(f"no recorded drops under {results}/drops: nothing to verify", file=sys.stderr)
         return 2
     seed = secrets.randbelow(2**31) if args.seed is None else args.seed
     chosen = verify.pick(shipped, args.drops, seed)
     print(f"verify: {len(chosen)} of {len(shipped)} shipped drops, seed {seed}: {', '.join(chosen)}", flush=True)
+    try:
+        for key in chosen:
+            verify.shipped_record(results / "drops" / f"rho_{key}")
+    except MalformedFileError as error:
+        print(f"verify: {error}", file=sys.stderr)
+        return 1
     start = time.time()
     with tempfile.TemporaryDirectory(prefix="verify-") as work:
         def check(key):

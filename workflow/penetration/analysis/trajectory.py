@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from penetration.runtime import MalformedFileError
-from penetration.runtime import atomic_path
+from penetration.runtime import MalformedFileError, atomic_path, check_against_record
 from penetration.vocabulary import TRAJECTORY_COLUMNS
 
 RAW_HEADER = ["step", "time", "x", "y", "vx", "vy", "omega"]
@@ -25,9 +24,11 @@ COLUMNS = [column.name for column in TRAJECTORY_COLUMNS]
 def read_raw(path: str | Path, output_interval_s: float) -> pd.DataFrame:
     """Parse the deck's trajectory rows; check header, columns, spacing and values.
 
-    Raises MalformedFileError naming the file and line of the first problem.
+    Raises MalformedFileError naming the file and line of the first problem, or naming the file
+    and what differs if it is not the file its drop's integrity record lists.
     """
     path = Path(path)
+    check_against_record(path)
     text = path.read_text()
     if not text.strip():
         raise MalformedFileError(f"{path}: empty trajectory file")

@@ -3,9 +3,11 @@
 Works while `make` runs in another terminal and after an interrupted run:
 `python -m penetration.operations.status [--configfile config.yaml] [--jobs 2]` (or `make status`).
 A drop is
-- done:        its stop record exists (written last, so everything else is complete);
-- damaged:     its stop record exists but does not parse, or another output is missing: `make`
-               reruns that drop alone (rule all asks for every output of every drop);
+- done:        its integrity record (written last) exists and every output matches it;
+- damaged:     an output differs from the record, is missing, or the record is damaged: `make`
+               reruns that drop alone (common.smk forces it; rule all asks for every output);
+- unrecorded:  every output but no integrity record (written before records existed):
+               `make records` records the files if they agree with each other;
 - running:     its LIGGGHTS log changed within the last `stale_s` seconds;
 - interrupted: its runner log records a signal (SIGTERM, SIGINT, SIGHUP) that stopped it;
 - failed:      its runner log records a failure, or its log went quiet without a stop record;
@@ -20,10 +22,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from penetration.config import ConfigError, load_workflow_config
-from penetration.runtime import MalformedFileError, read_json
+from penetration.runtime import RECORD_NAME, MalformedFileError, read_json
 from penetration.simulation.beds import bed_count, bed_dir
 from penetration.simulation.campaign import campaign_table
-from penetration.simulation.liggghts import DROP_OUTPUT_NAMES
+from penetration.simulation.records import DROP_FILES, bed_damage, record_state
 
 
 @dataclass
@@ -35,6 +37,7 @@ class CampaignStatus:
     interrupted: list[str] = field(default_factory=list)
     todo: list[str] = field(default_factory=list)
     damaged: dict[str, str] = field(default_factory=dict)  # density key -> what is wrong
+    unrecorded: list[str] = field(default_factory=list)
     capped: list[str] = field(default_factory=list)
     wall_times_s: list[float] = field(default_factory=list)
     stages: dict[str, str] = field(default_factory=dict)
@@ -43,16 +46,19 @@ class CampaignStatus:
     def eta_s(self, jobs: int) -> float | None:
         if not self.wall_times_s:
             return None
-        remaining = len(self.todo) + len(self.failed) + len(self.interrupted) + len(self.damaged) + 0.5 * len(self.running)
+        remaining = (len(self.todo) + len(self.failed) + len(self.interrupted) + len(self.damaged)
+                     + 0.5 * len(self.running))
         return remaining * statistics.mean(self.wall_times_s) / max(jobs, 1)
 
 
 def settle_state(results: Path, folder: str, now: float, stale_s: float) -> str:
-    """'done', 'interrupted', 'running', 'failed or interrupted' or 'to do' for the bed in results/<folder>."""
+    """'done', 'damaged (...)', 'interrupted', 'running', 'failed or interrupted' or 'to do' for the
+    bed in results/<folder>."""
     log = results / "logs" / folder / "settle.log"
     runner = results / "logs" / folder / "settle.runner.log"
-    if (results / folder / "bed.json").exists():
-        return "done"
+    if (results / folder / "bed.json").exists() or (results / folder / RECORD_NAME).exists():
+        damage = bed_damage(results / folder)
+        return f"damaged ({damage})" if damage else "done"
     if "interrupted" in _runner_errors(runner):
         return "interrupted"
     if log.exists():
@@ -67,11 +73,14 @@ def _runner_errors(runner: Path) -> set[str]:
 
 
 def finished_drop(folder: Path) -> tuple[dict | None, str | None]:
-    """A finished drop's stop record, or what is wrong with its outputs (a missing file, an
-    unreadable or incomplete stop record)."""
-    missing = [name for name in DROP_OUTPUT_NAMES.values() if not (folder / name).exists()]
-    if missing:
-        return None, ", ".join(missing) + " missing"
+    """A finished drop's stop record, or what is wrong with its outputs: 'unrecorded', or how
+    they differ from the integrity record (a changed or missing file, a damaged record)."""
+    state, differences = record_state(folder, DROP_FILES)
+    if state == "unrecorded":
+        return None, "unrecorded"
+    if state != "matches":
+        missing = [name for name in DROP_FILES if not (folder / name).exists()]
+        return None, "; ".join(differences) or (", ".join(missing) + " missing")
     try:
         record = read_json(folder / "stop.json")
     except MalformedFileError as error:
@@ -82,9 +91,9 @@ def finished_drop(folder: Path) -> tuple[dict | None, str | None]:
 
 def drop_state(results: Path, key: str, now: float, stale_s: float) -> str:
     """'done', 'damaged', 'interrupted', 'failed', 'running' or 'todo' (module docstring)."""
-    stop = results / "drops" / f"rho_{key}" / "stop.json"
+    folder = results / "drops" / f"rho_{key}"
     log = results / "logs" / "drops" / f"rho_{key}.log"
-    if stop.exists():
+    if (folder / "stop.json").exists() or (folder / RECORD_NAME).exists():
         return "done"  # or damaged: collect reads the outputs
     errors = _runner_errors(results / "logs" / "drops" / f"rho_{key}.runner.log")
     if "interrupted" in errors:
@@ -118,6 +127,9 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None) -> C
             getattr(status, state).append(key)
             continue
         record, damage = finished_drop(results / "drops" / f"rho_{key}")
+        if damage == "unrecorded":
+            status.unrecorded.append(key)
+            continue
         if damage:
             status.damaged[key] = damage
             continue
@@ -148,6 +160,7 @@ def render(status: CampaignStatus, jobs: int) -> str:
         f"drops: {len(status.done)} done, {len(status.running)} running, {len(status.failed)} failed, "
         + (f"{len(status.interrupted)} interrupted, " if status.interrupted else "")
         + (f"{len(status.damaged)} damaged, " if status.damaged else "")
+        + (f"{len(status.unrecorded)} unrecorded, " if status.unrecorded else "")
         + f"{len(status.todo)} to do (of {status.total}); {len(status.capped)} capped",
     ]
     if status.wall_times_s:
@@ -162,6 +175,9 @@ def render(status: CampaignStatus, jobs: int) -> str:
         lines.append("interrupted: " + ", ".join(status.interrupted) + "  (`make` runs them again)")
     for key, what in status.damaged.items():
         lines.append(f"damaged: {key} ({what}); `make` reruns this drop alone")
+    if status.unrecorded:
+        lines.append("unrecorded (no integrity record): " + ", ".join(status.unrecorded)
+                     + "  (`make records` records their files if they agree with each other)")
     if status.capped:
         lines.append("capped: " + ", ".join(status.capped))
     lines.append("downstream: " + ", ".join(f"{k} {v}" for k, v in status.stages.items()))

@@ -1,19 +1,19 @@
 """Rerun shipped drops and check that they are bit-identical (serial LIGGGHTS is deterministic).
 
 `make verify` picks a few drops of the campaign at random, reruns each on the shipped bed into a
-temporary folder with the same config, and compares every output file byte for byte with the
-shipped one; the stop record is compared field by field except the wall time.
+temporary folder with the same config, and compares the sha256 of every output file with the one
+in the shipped drop's integrity record (so a shipped file changed since it was recorded cannot
+vouch for itself); the stop record is compared field by field except the wall time.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
 import numpy as np
 
 from penetration.simulation import liggghts
-from penetration.runtime import read_json
+from penetration.runtime import MalformedFileError, file_entry, read_json, read_record, record_differences
 
 COMPARED_FILES = ("trajectory.txt", "blocks.txt", "snapshot_050ms.csv", "snapshot_final.csv")
 # Measured, not simulated: they differ between runs of the same drop.
@@ -27,17 +27,29 @@ def pick(keys: list[str], count: int, seed: int) -> list[str]:
     return sorted(rng.choice(sorted(keys), size=count, replace=False).tolist())
 
 
-def digest(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+def shipped_record(shipped: Path) -> dict:
+    """The integrity record of a shipped drop; MalformedFileError if it has none or its files
+    differ from it (checked before the rerun, which takes minutes)."""
+    record = read_record(shipped)
+    if record is None:
+        raise MalformedFileError(f"{shipped}: no integrity record to verify against (`make records` writes it)")
+    changed = record_differences(shipped)
+    if changed:
+        raise MalformedFileError(f"shipped drop changed since it was recorded: {'; '.join(changed)}")
+    return record
 
 
 def compare_drop(shipped: Path, rerun: Path) -> list[dict]:
-    """One row per compared file: name, both digests, identical or not."""
+    """One row per compared file: its sha256 in the shipped integrity record and in the rerun,
+    identical or not; then the stop record, field by field.
+
+    MalformedFileError if the shipped drop has no record or its files differ from it.
+    """
+    record = shipped_record(shipped)
     rows = []
     for name in COMPARED_FILES:
-        a, b = shipped / name, rerun / name
-        rows.append({"file": name, "shipped": digest(a), "rerun": digest(b),
-                     "identical": a.read_bytes() == b.read_bytes()})
+        recorded, rerun_sha = record["files"][name]["sha256"], file_entry(rerun / name)["sha256"]
+        rows.append({"file": name, "shipped": recorded[:16], "rerun": rerun_sha[:16], "identical": recorded == rerun_sha})
     old, new = read_json(shipped / "stop.json"), read_json(rerun / "stop.json")
     # A field the shipped record lacks was added to the stop record after the campaign ran.
     differing = sorted(k for k in old if k not in UNCOMPARED_STOP_FIELDS and old[k] != new.get(k))

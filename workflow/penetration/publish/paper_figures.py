@@ -27,7 +27,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Patch  # noqa: E402
 
-from penetration.runtime import atomic_path  # noqa: E402
+from penetration.runtime import atomic_path, read_csv  # noqa: E402
 from penetration.vocabulary import (DENSITY_COLUMN, DENSITY_QUANTITY, FEATURE_COLUMNS,  # noqa: E402
                                     LABEL_COLUMN, LABEL_QUANTITY, MM_PER_M, MODEL_NAMES, MS_PER_S,
                                     PERCENT, RELATIVE_ERROR_BAND, Quantity)
@@ -167,7 +167,8 @@ def new_figure(width_in: float, height_in: float) -> Figure:
 # ------------------------------------------------------------------------- reading artifacts
 
 def read_snapshot(path: str | Path) -> pd.DataFrame:
-    return pd.read_csv(path)
+    """A drop's bed snapshot, checked against the drop's integrity record."""
+    return read_csv(path)
 
 
 def read_trajectory(path: str | Path) -> pd.DataFrame:

@@ -15,11 +15,9 @@ extrapolation drops of the beyond-the-paper study) fall on bed 0.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pandas as pd
 
-from penetration.runtime import MalformedFileError, read_csv, read_json
 
 BED_SEED_STRIDE = 1000
 SHARED_BED_DIR = "bed"
@@ -79,39 +77,3 @@ def settle_settings(settings: dict, bed_id: int, count: int) -> dict:
     """Settle settings of one bed of `count`: the shared settings with the bed's own seed."""
     bed = dict(settings["bed"], seed=bed_seed(settings["bed"]["seed"], bed_id, count))
     return {**settings, "bed": bed}
-
-
-BED_FILES = ("bed.restart", "grains.csv", "bed.json")
-_BED_KEYS = ("y_sup_m", "grain_count", "box_x_m", "box_y_m")
-_GRAIN_COLUMNS = ["id", "x_m", "y_m", "radius_m"]
-
-
-def bed_damage(folder: Path) -> str | None:
-    """What is wrong with a settled bed's files, or None (sound, or not settled at all).
-
-    Checked while Snakemake builds its plan: a damaged bed file would otherwise make Snakemake
-    re-settle and, with the new bed, delete and rerun every finished drop on it.
-    """
-    folder = Path(folder)
-    present = [name for name in BED_FILES if (folder / name).exists()]
-    if not present:
-        return None
-    missing = [name for name in BED_FILES if name not in present]
-    if missing:
-        return f"{folder / missing[0]} is missing"
-    try:
-        meta = read_json(folder / "bed.json")
-        lacking = [key for key in _BED_KEYS if not isinstance(meta.get(key), (int, float))]
-        if lacking:
-            return f"{folder / 'bed.json'}: no number for {', '.join(lacking)}"
-        grains = read_csv(folder / "grains.csv")
-    except MalformedFileError as error:
-        return str(error)
-    if list(grains.columns) != _GRAIN_COLUMNS:
-        return f"{folder / 'grains.csv'}: columns {list(grains.columns)}, expected {_GRAIN_COLUMNS}"
-    if len(grains) != meta["grain_count"] or grains.isna().any().any():
-        return (f"{folder / 'grains.csv'}: {len(grains)} complete rows of the {meta['grain_count']} "
-                f"grains that bed.json records")
-    if (folder / "bed.restart").stat().st_size == 0:
-        return f"{folder / 'bed.restart'} is empty"
-    return None

@@ -25,8 +25,9 @@ import numpy as np
 import pandas as pd
 
 from penetration.simulation import dumps
+from penetration.simulation.records import DROP_OUTPUT_NAMES, write_bed_record, write_drop_record
 from penetration.simulation.steps import drop_stage, step_counts
-from penetration.runtime import atomic_path, write_json
+from penetration.runtime import SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv, write_json
 
 DECKS_DIR = Path(__file__).resolve().parents[3] / "decks"
 
@@ -438,6 +439,8 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
         with atomic_path(restart_out) as out:
             shutil.copyfile(tmp / "bed.restart", out)
         write_json(meta_out, meta)
+        # Last: the record of what the settle wrote, checked by every later reader.
+        write_bed_record(outdir)
     return meta
 
 
@@ -463,11 +466,6 @@ def check_release_point(grains: pd.DataFrame, x0: float, y0: float, radius: floa
             f"by {-gaps.iloc[worst]:.3e} m; raise drop.gap_m or use placement: gap")
     if y0 + radius > box_y:
         raise LiggghtsError(f"intruder released at y0 = {y0} m does not fit below the box top {box_y} m")
-
-
-# File names of a drop's outputs, by the keys drop() takes (the drop rule names the same files).
-DROP_OUTPUT_NAMES = {"trajectory": "trajectory.txt", "blocks": "blocks.txt", "snapshot_mid": "snapshot_050ms.csv",
-                     "snapshot_final": "snapshot_final.csv", "stop": "stop.json"}
 
 
 def drop_outputs(folder: Path) -> dict[str, Path]:
@@ -516,20 +514,27 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
          outputs: dict[str, Path], log_path: Path) -> dict:
     """Drop the intruder of one density; write raw trajectory rows, block speeds, snapshots, stop record.
 
-    outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final. Runs with the drops' time
-    step (simulation.drop_timestep_s, see steps.drop_stage).
+    outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final, in one folder under the
+    names of DROP_OUTPUT_NAMES (drop_outputs), which the folder's integrity record lists. Runs
+    with the drops' time step (simulation.drop_timestep_s, see steps.drop_stage).
     """
+    if {key: Path(path) for key, path in outputs.items()} != drop_outputs(Path(outputs["stop"]).parent):
+        raise ValueError(f"drop outputs {outputs} are not {DROP_OUTPUT_NAMES} in one folder")
     config = drop_stage(config)
     dropcfg = config["drop"]
     counts = step_counts(config)
     radius = dropcfg["intruder_radius_m"]
-    grains = pd.read_csv(grains_csv)
+    # The bed as its settle recorded it: LIGGGHTS would read a changed restart without a word.
+    check_against_record(restart)
+    grains = read_csv(grains_csv)
     x0, y0 = intruder_release_point(config, bed_meta)
     check_release_point(grains, x0, y0, radius, config["bed"]["box_y_m"])
     outdir = Path(outputs["stop"]).parent
     outdir.mkdir(parents=True, exist_ok=True)
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     clear_stale_run_folders(outdir, ".drop-")
+    # The record an earlier plan set aside as damaged: this run replaces what it described.
+    (outdir / SET_ASIDE_RECORD_NAME).unlink(missing_ok=True)
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         command, mpi_variables = launch(config)
@@ -572,6 +577,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
         for key, name in (("trajectory", "trajectory.txt"), ("blocks", "blocks.txt")):
             with atomic_path(outputs[key]) as out:
                 shutil.copyfile(tmp / name, out)
-        # The stop record goes last: its presence means every other output of the drop is complete.
         write_json(outputs["stop"], record)
+        # Last: the integrity record, whose presence means every output is complete and which
+        # every later reader checks the outputs against.
+        write_drop_record(outdir)
     return record
