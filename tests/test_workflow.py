@@ -72,14 +72,20 @@ def test_dry_run_of_the_full_campaign_plans_one_settle_and_100_drops(tmp_path):
     assert jobs["report"] == 1
 
 
-def test_a_bad_config_fails_before_any_job(tmp_path):
+@pytest.mark.parametrize("section, key, value, says", [
+    ("campaign", "density_min_kg_m3", 60.0, "config keys 'campaign.density_min_kg_m3'"),
+    # a schema bound: one line naming the key, not Snakemake's dump of the schema
+    ("drop", "gap_m", -0.01, "config key 'drop.gap_m': -0.01 is less than the minimum of 0 (placement gap"),
+])
+def test_a_bad_config_fails_before_any_job_naming_the_key(tmp_path, section, key, value, says):
     config = yaml.safe_load(REDUCED.read_text())
-    config["campaign"]["density_min_kg_m3"] = 60.0
+    config[section][key] = value
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(config))
     result = snakemake(tmp_path / "work", "-n", configfile=bad, check=False)
     assert result.returncode != 0
-    assert "campaign.density_min_kg_m3" in result.stdout + result.stderr
+    said = result.stdout + result.stderr
+    assert says in said and "Failed validating" not in said, said
     assert not (tmp_path / "work" / "results").exists()
 
 

@@ -20,12 +20,16 @@ from penetration.simulation.beds import settle_settings as settle_settings_of_be
 from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
 from penetration.config import check_consistency, normalise_execution_keys
+from penetration.config import validate as validate_config
 
 # A closed terminal sends SIGHUP, which would end Snakemake at once and leave its lock behind:
 # treat it as SIGTERM, on which Snakemake stops its jobs and removes the lock.
 if workflow.is_main_process:
     signal.signal(signal.SIGHUP, lambda signum, frame: os.kill(os.getpid(), signal.SIGTERM))
 
+# One line per bad key, naming it (penetration/config.py), before Snakemake's own validation,
+# which fills the defaults but reports a schema error as a multi-line dump of the schema.
+validate_config(config)
 validate(config, schema="../schemas/config.schema.yaml")
 check_consistency(config)
 normalise_execution_keys(config)
