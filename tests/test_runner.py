@@ -74,6 +74,13 @@ def test_stale_run_folders_of_killed_runs_are_cleared_and_nothing_else(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == [".settle-x", "stop.json"]
 
 
+def test_a_job_starts_by_removing_the_record_it_will_replace_and_nothing_else(tmp_path):
+    for name in (RECORD_NAME, RECORD_NAME + ".damaged", "stop.json", "trajectory.txt"):
+        (tmp_path / name).write_text("{}")
+    liggghts.clear_records(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["stop.json", "trajectory.txt"]
+
+
 def test_a_run_that_ends_early_on_a_full_disk_says_so(tmp_path, monkeypatch):
     usage = shutil.disk_usage(tmp_path)._replace(free=2 * 2**20)
     monkeypatch.setattr(liggghts.shutil, "disk_usage", lambda path: usage)

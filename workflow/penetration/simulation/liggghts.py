@@ -27,7 +27,8 @@ import pandas as pd
 from penetration.simulation import dumps
 from penetration.simulation.records import DROP_OUTPUT_NAMES, write_bed_record, write_drop_record
 from penetration.simulation.steps import drop_stage, step_counts
-from penetration.runtime import SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv, write_json
+from penetration.runtime import (RECORD_NAME, SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv,
+                                 write_json)
 
 DECKS_DIR = Path(__file__).resolve().parents[3] / "decks"
 
@@ -331,6 +332,13 @@ def clear_stale_run_folders(outdir: Path, prefix: str) -> list[Path]:
     return stale
 
 
+def clear_records(outdir: Path) -> None:
+    """Remove the integrity record of an earlier run in `outdir` (or the one a plan set aside as
+    damaged): this run replaces the files it described, and writes its own record last."""
+    for name in (RECORD_NAME, SET_ASIDE_RECORD_NAME):
+        (outdir / name).unlink(missing_ok=True)
+
+
 def _timestep_fractions(log_text: str, config: dict, log_path: Path) -> dict[str, float]:
     """Largest dt / Rayleigh time and dt / Hertz time that fix check/timestep/gran reported;
     LiggghtsError if either exceeded its limit (simulation.timestep_limit_*_fraction), since a
@@ -384,6 +392,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
     outdir.mkdir(parents=True, exist_ok=True)
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     clear_stale_run_folders(outdir, ".settle-")
+    clear_records(outdir)
     with tempfile.TemporaryDirectory(prefix=".settle-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         (tmp / "size_classes.in").write_text(size_classes_deck(bed))
@@ -533,8 +542,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     outdir.mkdir(parents=True, exist_ok=True)
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     clear_stale_run_folders(outdir, ".drop-")
-    # The record an earlier plan set aside as damaged: this run replaces what it described.
-    (outdir / SET_ASIDE_RECORD_NAME).unlink(missing_ok=True)
+    clear_records(outdir)
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         command, mpi_variables = launch(config)
