@@ -25,7 +25,7 @@ PACKAGE = REPO / "workflow" / "penetration"
 SCRIPTS = REPO / "workflow" / "scripts"
 # Stage order: a module may import its own level or an earlier one, never a later one.
 LEVELS = {"runtime": 0, "code_inputs": 0, "vocabulary": 0, "simulation": 1, "analysis": 2,
-          "learning": 3, "publish": 4, "operations": 5, "config": 5}
+          "learning": 3, "publish": 4, "operations": 5, "config": 5, "study": 5}
 
 
 def _rule_code_inputs(configfile: Path, results_dir: Path) -> dict[str, tuple[Path, set[Path]]]:

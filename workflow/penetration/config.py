@@ -94,7 +94,7 @@ def load_config(path: str | Path, overrides: dict | None = None) -> dict:
     """Read a YAML config file, apply nested `overrides`, validate and fill defaults."""
     config = read_config_file(path)
     if overrides:
-        _merge(config, overrides)
+        merge_into(config, overrides)
     return validate(config)
 
 
@@ -102,14 +102,20 @@ def load_workflow_config(path: str | Path) -> dict:
     """The config Snakemake runs with `--configfile path`: config.yaml (beside the Snakefile)
     with `path` merged on top, validated. An overlay such as config/independent_beds.yaml
     is not a config on its own."""
-    default = Path(__file__).resolve().parents[2] / "config.yaml"
-    return load_config(default, read_config_file(path))
+    return workflow_config(read_config_file(path))
 
 
-def _merge(base: dict, extra: dict) -> None:
+def workflow_config(overrides: dict) -> dict:
+    """config.yaml (beside the Snakefile) with the nested `overrides` merged on top, validated."""
+    return load_config(Path(__file__).resolve().parents[2] / "config.yaml", overrides)
+
+
+def merge_into(base: dict, extra: dict) -> None:
+    """Merge the nested dict `extra` into `base`, in place: a value of extra replaces base's,
+    a section is merged key by key."""
     for key, value in extra.items():
         if isinstance(value, dict) and isinstance(base.get(key), dict):
-            _merge(base[key], value)
+            merge_into(base[key], value)
         else:
             base[key] = value
 

@@ -1,0 +1,203 @@
+"""Studies: named sets of drops that differ in chosen config values (studies/<name>.yaml).
+
+A study file declares its factors (a dotted config key, or the intruder density
+density_kg_m3), the levels of each (a list, a linear or log range, seeded uniform draws), a
+design (every combination, or a table of rows) and replicates (the release point shifted in x).
+`load_study` validates the file against workflow/schemas/study.schema.yaml and every drop's
+config against the config schema, naming the file and the key of any error; `study_drops`
+expands it into one StudyDrop per drop, each with a readable key made of its factor values
+(e.g. "gap_0.01__rho_27.125"), stable across runs and across growing the study, since a level
+is written from its value alone.
+
+This module plans a study; running its drops and comparing its levels are later stages.
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import yaml
+
+from penetration.config import ConfigError, load_schema, merge_into, read_config_file, validate, workflow_config
+from penetration.simulation.campaign import density_key
+
+SCHEMA_PATH = Path(__file__).resolve().parents[1] / "schemas" / "study.schema.yaml"
+STUDIES_DIR = Path(__file__).resolve().parents[2] / "studies"
+DENSITY_FACTOR = "density_kg_m3"
+# A drop's key: label_value parts joined by "__", then the replicate's shift if there are several.
+KEY_PATTERN = r"[a-z][a-z0-9]*_-?[0-9.e+-]+(__[a-z][a-z0-9]*_-?[0-9.e+-]+)*(__dx_-?[0-9.]+um)?"
+
+
+@dataclass(frozen=True)
+class StudyDrop:
+    key: str
+    levels: dict[str, float]  # factor label -> value
+    density_kg_m3: float
+    overrides: dict = field(default_factory=dict)  # nested config overrides of this drop
+    release_x_offset_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    path: Path
+    spec: dict
+    config: dict  # config.yaml with the study's base, validated
+
+
+def level_text(value: float) -> str:
+    """A level as it appears in keys: the shortest repr that reads back as the value (0.01, 27.125)."""
+    text = repr(float(value))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def factor_levels(factor: dict) -> list[float]:
+    """The levels of one factor, as declared (values, linear, log or random), each rounded to
+    12 significant digits: the value simulated is the value its key shows (0.3, not
+    0.30000000000000004)."""
+    if "values" in factor:
+        levels = factor["values"]
+    elif "linear" in factor:
+        r = factor["linear"]
+        levels = np.linspace(r["start"], r["stop"], r["count"])
+    elif "log" in factor:
+        r = factor["log"]
+        levels = np.geomspace(r["start"], r["stop"], r["count"])
+    else:
+        r = factor["random"]
+        levels = np.random.default_rng(r["seed"]).uniform(r["low"], r["high"], r["count"])
+    return [float(f"{float(v):.12g}") for v in levels]
+
+
+def _config_key_exists(dotted: str, schema: dict) -> bool:
+    section, _, key = dotted.partition(".")
+    return key in schema["properties"].get(section, {}).get("properties", {})
+
+
+def _nested(dotted: str, value) -> dict:
+    section, _, key = dotted.partition(".")
+    return {section: {key: value}}
+
+
+def _check_spec(spec: dict, path: Path) -> None:
+    """Schema and cross-field rules of a study file; ConfigError naming the file and the key."""
+    schema = yaml.safe_load(SCHEMA_PATH.read_text())
+    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(spec), key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        where = ".".join(map(str, errors[0].absolute_path)) or "(top level)"
+        raise ConfigError(f"study file {path}: key '{where}': {errors[0].message}")
+    config_schema = load_schema()
+    labels = [factor["label"] for factor in spec["factors"]]
+    if DENSITY_FACTOR not in [factor["key"] for factor in spec["factors"]]:
+        raise ConfigError(f"study file {path}: key 'factors': a study needs the factor {DENSITY_FACTOR} "
+                          f"(one level for a fixed density)")
+    if len(set(labels)) != len(labels):
+        raise ConfigError(f"study file {path}: factor labels {labels} repeat")
+    for i, factor in enumerate(spec["factors"]):
+        if factor["key"] != DENSITY_FACTOR and not _config_key_exists(factor["key"], config_schema):
+            raise ConfigError(f"study file {path}: key 'factors.{i}.key': '{factor['key']}' is neither "
+                              f"{DENSITY_FACTOR} nor a key of the config schema")
+        if "log" in factor and min(factor["log"]["start"], factor["log"]["stop"]) <= 0:
+            raise ConfigError(f"study file {path}: key 'factors.{i}.log': a log range needs start and stop > 0")
+        levels = [level_text(v) for v in factor_levels(factor)]
+        if len(set(levels)) != len(levels):
+            raise ConfigError(f"study file {path}: key 'factors.{i}': factor '{factor['label']}' repeats a level")
+    design = spec.get("design", {"kind": "full_factorial"})
+    if design["kind"] == "table":
+        for j, row in enumerate(design.get("rows") or []):
+            if sorted(row) != sorted(labels):
+                raise ConfigError(f"study file {path}: key 'design.rows.{j}': labels {sorted(row)}, "
+                                  f"expected {sorted(labels)}")
+        if not design.get("rows"):
+            raise ConfigError(f"study file {path}: key 'design.rows': a table design lists its rows")
+    elif "rows" in design:
+        raise ConfigError(f"study file {path}: key 'design.rows': only a table design has rows")
+
+
+def load_study(path: str | Path) -> Study:
+    """A study file, checked: its schema, its factor keys, and the config of every one of its
+    drops (so that a bad level is refused, naming its key, before any job)."""
+    path = Path(path)
+    spec = read_config_file(path)
+    _check_spec(spec, path)
+    spec = copy.deepcopy(spec)
+    spec.setdefault("base", {})
+    spec.setdefault("design", {"kind": "full_factorial"})
+    spec.setdefault("replicates", {"release_x_offsets_um": [0]})
+    try:
+        config = workflow_config(copy.deepcopy(spec["base"]))
+    except ConfigError as error:
+        raise ConfigError(f"study file {path}: base: {error}") from None
+    study = Study(name=path.stem, path=path, spec=spec, config=config)
+    for drop in study_drops(study):
+        try:
+            validate(_merged(config, drop.overrides))
+        except ConfigError as error:
+            raise ConfigError(f"study file {path}: drop {drop.key}: {error}") from None
+    return study
+
+
+def _merged(config: dict, overrides: dict) -> dict:
+    merged = copy.deepcopy(config)
+    merge_into(merged, copy.deepcopy(overrides))
+    return merged
+
+
+def study_drops(study: Study) -> list[StudyDrop]:
+    """Every drop of the study, in design order, then replicate order."""
+    spec, config = study.spec, study.config
+    factors = spec["factors"]
+    if spec["design"]["kind"] == "table":
+        combinations = [tuple(float(row[f["label"]]) for f in factors) for row in spec["design"]["rows"]]
+    else:
+        combinations = list(itertools.product(*(factor_levels(f) for f in factors)))
+    offsets_um = spec["replicates"]["release_x_offsets_um"]
+    drops = []
+    for values in combinations:
+        for offset_um in offsets_um:
+            drops.append(_drop(factors, values, float(offset_um), len(offsets_um) > 1, config))
+    keys = [drop.key for drop in drops]
+    repeated = sorted({key for key in keys if keys.count(key) > 1})
+    if repeated:
+        raise ConfigError(f"study file {study.path}: drops {repeated} appear twice")
+    return drops
+
+
+def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool, config: dict) -> StudyDrop:
+    overrides: dict = {}
+    density = None
+    parts, levels = [], {}
+    for factor, value in zip(factors, values):
+        if factor["key"] == DENSITY_FACTOR:
+            density = levels[factor["label"]] = float(density_key(value))  # simulated as its key says
+            parts.append(f"{factor['label']}_{density_key(value)}")
+        else:
+            levels[factor["label"]] = float(value)
+            merge_into(overrides, _nested(factor["key"], float(value)))
+            parts.append(f"{factor['label']}_{level_text(value)}")
+    offset_m = offset_um * 1e-6
+    if offset_um or replicated:
+        box_x = overrides.get("bed", {}).get("box_x_m", config["bed"]["box_x_m"])
+        centre = config["drop"].get("intruder_x0_m")
+        x0 = (box_x / 2 if centre is None else centre) + offset_m
+        merge_into(overrides, {"drop": {"intruder_x0_m": x0}})
+    if replicated:
+        parts.append(f"dx_{level_text(offset_um)}um")
+    key = "__".join(parts)
+    if not re.fullmatch(KEY_PATTERN, key):
+        raise ConfigError(f"drop key {key!r} is not of the form label_value__label_value")
+    return StudyDrop(key=key, levels=levels, density_kg_m3=density, overrides=overrides, release_x_offset_m=offset_m)
+
+
+def study_path(name: str) -> Path:
+    """studies/<name>.yaml; ConfigError if there is no such study."""
+    path = STUDIES_DIR / f"{name}.yaml"
+    if not re.fullmatch(r"[a-z][a-z0-9_]*", name) or not path.exists():
+        known = sorted(p.stem for p in STUDIES_DIR.glob("*.yaml"))
+        raise ConfigError(f"no study '{name}' (studies/{name}.yaml); known: {', '.join(known) or 'none'}")
+    return path
