@@ -29,6 +29,8 @@ from penetration.simulation.campaign import density_key
 SCHEMA_PATH = Path(__file__).resolve().parents[1] / "schemas" / "study.schema.yaml"
 STUDIES_DIR = Path(__file__).resolve().parents[2] / "studies"
 DENSITY_FACTOR = "density_kg_m3"
+# The config sections a drop's simulation reads: a factor is one of their keys.
+FACTOR_SECTIONS = ("bed", "material", "simulation", "drop")
 # A drop's key: label_value parts joined by "__", then the replicate's shift if there are several.
 KEY_PATTERN = r"[a-z][a-z0-9]*_-?[0-9.e+-]+(__[a-z][a-z0-9]*_-?[0-9.e+-]+)*(__dx_-?[0-9.]+um)?"
 
@@ -97,11 +99,14 @@ def _check_spec(spec: dict, path: Path) -> None:
         raise ConfigError(f"study file {path}: key 'factors': a study needs the factor {DENSITY_FACTOR} "
                           f"(one level for a fixed density)")
     if len(set(labels)) != len(labels):
-        raise ConfigError(f"study file {path}: factor labels {labels} repeat")
+        raise ConfigError(f"study file {path}: key 'factors': labels {labels} repeat")
     for i, factor in enumerate(spec["factors"]):
         if factor["key"] != DENSITY_FACTOR and not _config_key_exists(factor["key"], config_schema):
             raise ConfigError(f"study file {path}: key 'factors.{i}.key': '{factor['key']}' is neither "
                               f"{DENSITY_FACTOR} nor a key of the config schema")
+        if factor["key"] != DENSITY_FACTOR and factor["key"].partition(".")[0] not in FACTOR_SECTIONS:
+            raise ConfigError(f"study file {path}: key 'factors.{i}.key': '{factor['key']}' does not change a "
+                              f"drop; a factor is a key of {', '.join(FACTOR_SECTIONS)} (others go in base)")
         if "log" in factor and min(factor["log"]["start"], factor["log"]["stop"]) <= 0:
             raise ConfigError(f"study file {path}: key 'factors.{i}.log': a log range needs start and stop > 0")
         levels = [level_text(v) for v in factor_levels(factor)]
