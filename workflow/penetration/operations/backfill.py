@@ -44,10 +44,10 @@ def job_folders(results_dir: str | Path) -> list[tuple[Path, tuple[str, ...]]]:
 
 
 def check_drop_files(folder: Path, output_interval_s: float, grain_count: int) -> None:
-    """What the drop's consumers will check, before its files are recorded."""
-    stop = read_json(folder / "stop.json")
-    table = trajectory.read_raw(folder / "trajectory.txt", output_interval_s)
-    trajectory.check_against_stop(table, stop, folder / "trajectory.txt", folder / "stop.json", output_interval_s)
+    """What the drop's consumers will check, before its files are recorded (that the
+    trajectory runs as long as the stop record says is checked by records.drop_facts)."""
+    read_json(folder / "stop.json")
+    trajectory.read_raw(folder / "trajectory.txt", output_interval_s)
     for name in ("snapshot_050ms.csv", "snapshot_final.csv"):
         snapshot = read_csv(folder / name)
         if len(snapshot) != grain_count + 1:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from penetration.config import ConfigError, load_workflow_config
-from penetration.runtime import RECORD_NAME, MalformedFileError, read_json
+from penetration.runtime import MalformedFileError, read_json, record_path
 from penetration.simulation.beds import bed_count, bed_dir
 from penetration.simulation.campaign import campaign_table
 from penetration.simulation.records import DROP_FILES, bed_damage, record_state
@@ -56,7 +56,7 @@ def settle_state(results: Path, folder: str, now: float, stale_s: float) -> str:
     bed in results/<folder>."""
     log = results / "logs" / folder / "settle.log"
     runner = results / "logs" / folder / "settle.runner.log"
-    if (results / folder / "bed.json").exists() or (results / folder / RECORD_NAME).exists():
+    if (results / folder / "bed.json").exists() or record_path(results / folder) is not None:
         damage = bed_damage(results / folder)
         return f"damaged ({damage})" if damage else "done"
     if "interrupted" in _runner_errors(runner):
@@ -93,7 +93,7 @@ def drop_state(results: Path, key: str, now: float, stale_s: float) -> str:
     """'done', 'damaged', 'interrupted', 'failed', 'running' or 'todo' (module docstring)."""
     folder = results / "drops" / f"rho_{key}"
     log = results / "logs" / "drops" / f"rho_{key}.log"
-    if (folder / "stop.json").exists() or (folder / RECORD_NAME).exists():
+    if (folder / "stop.json").exists() or record_path(folder) is not None:
         return "done"  # or damaged: collect reads the outputs
     errors = _runner_errors(results / "logs" / "drops" / f"rho_{key}.runner.log")
     if "interrupted" in errors:
