@@ -12,7 +12,7 @@ APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended te
                 openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
+.PHONY: all help setup apt venv demo report study test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
 
 # One line instead of Snakemake's traceback when CONFIG names no readable file.
 config-file:
@@ -91,8 +91,14 @@ bench: config-file ## Benchmark this machine (shipped campaign, workflow overhea
 	$(PYTHON) workflow/tools/bench_campaign.py --configfile $(CONFIG) \
 	    --out results/benchmarks/bench-$$(date +%Y%m%d).txt $(BENCH_FLAGS)
 
-status: config-file ## Where the campaign stands (reads only the disk; works while `make` runs elsewhere)
-	@PYTHONPATH=workflow $(PYTHON) -m penetration.operations.status --configfile $(CONFIG) --jobs $(JOBS)
+status: config-file ## Where the campaign (or the study NAME) stands (reads only the disk; works while `make` runs elsewhere)
+	@PYTHONPATH=workflow $(PYTHON) -m penetration.operations.status --configfile $(CONFIG) --jobs $(JOBS) \
+	    $(if $(NAME),--study $(NAME))
+
+study: setup config-file ## Run the study NAME (studies/NAME.yaml): its new drops, dataset, comparison, figures, report
+	@test -n "$(NAME)" || { echo "make study NAME=<name>: studies are $$(cd studies && ls *.yaml | sed 's/\.yaml$$//' | tr '\n' ' ')" >&2; exit 2; }
+	@echo ">> study $(NAME) on $(CONFIG) with $(JOBS) jobs"
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS) --config study=$(NAME) -- study
 
 lint: ## snakefmt --check of the rule files, and snakemake --lint failing on any lint not known and explained
 	PATH=$(VENV)/bin:$$PATH $(VENV)/bin/snakefmt --check Snakefile workflow/rules/

@@ -21,19 +21,32 @@ include: "workflow/rules/models.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/beyond.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/store.smk"
+
+
+# A study's own tree, only when one is chosen (--config study=<name>).
+if STUDY:
+
+    include: "workflow/rules/study.smk"
 
 
 # The paper's campaign (one shared bed) ends in the report. With independent beds
 # (campaign.beds, config/independent_beds.yaml) the campaign ends at its models: the shared
 # campaign's report compares the two (rule independent_beds in beyond.smk). Every output of
 # every drop is asked for, so that a drop missing one (a deleted snapshot) is rerun, alone.
+# With a study chosen (--config study=<name>), the study's targets instead (study.smk).
+CAMPAIGN_TARGETS = dict(
+    **(
+        dict(report=REPORT_PDF, figures=FIGURE_FILES)
+        if BED_COUNT == 1
+        else dict(metrics=MODEL_METRICS, costs=rules.campaign_costs.output.summary)
+    ),
+    sweep=f"{RESULTS}/models/sweep.csv",
+    drops=expand(list(rules.drop.output), density_key=DENSITY_KEYS),
+)
+
+
 rule all:
     default_target: True
     input:
-        **(
-            dict(report=REPORT_PDF, figures=FIGURE_FILES)
-            if BED_COUNT == 1
-            else dict(metrics=MODEL_METRICS, costs=rules.campaign_costs.output.summary)
-        ),
-        sweep=f"{RESULTS}/models/sweep.csv",
-        drops=expand(list(rules.drop.output), density_key=DENSITY_KEYS),
+        **(STUDY_TARGETS if STUDY else CAMPAIGN_TARGETS),

@@ -29,7 +29,8 @@ LEVELS = {"runtime": 0, "code_inputs": 0, "vocabulary": 0, "simulation": 1, "ana
 
 
 def _rule_code_inputs(configfile: Path, results_dir: Path) -> dict[str, tuple[Path, set[Path]]]:
-    """rule name -> (its adapter, the paths its `code` input lists), from the parsed workflow."""
+    """rule name -> (its adapter, the paths its `code` input lists), from the parsed workflow,
+    with a study chosen so that the rules of a study's tree (study.smk) are parsed too."""
     from snakemake.api import SnakemakeApi
     from snakemake.settings.types import ConfigSettings, OutputSettings, ResourceSettings, StorageSettings
 
@@ -38,7 +39,7 @@ def _rule_code_inputs(configfile: Path, results_dir: Path) -> dict[str, tuple[Pa
         workflow = api.workflow(
             snakefile=REPO / "Snakefile", resource_settings=ResourceSettings(),
             config_settings=ConfigSettings(configfiles=[configfile],
-                                           config={"results_dir": str(results_dir)}),
+                                           config={"results_dir": str(results_dir), "study": "height_density"}),
             storage_settings=StorageSettings(), workdir=REPO)
         for rule in workflow._workflow.rules:
             if rule.script is None:

@@ -3,12 +3,19 @@ replicates, and drop keys that are readable and stay the same when a study grows
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
-from penetration.config import ConfigError
-from penetration.study import StudyDrop, factor_levels, level_text, load_study, study_drops, study_path
+from penetration.config import ConfigError, workflow_config
+from penetration.simulation import identity
+from penetration.study import (STORE_BEDS, STORE_DROPS, StudyDrop, factor_levels, level_text, load_study, plan,
+                               study_drops, study_path)
+
+REPO = Path(__file__).resolve().parents[1]
 
 pytestmark = pytest.mark.unit
 
@@ -25,15 +32,17 @@ def keys(path):
     return [drop.key for drop in study_drops(load_study(path))]
 
 
-def test_the_shipped_height_study_is_four_gaps_by_ten_densities():
+def test_the_shipped_height_study_is_four_gaps_by_ten_campaign_densities():
     study = load_study(study_path("height_density"))
     drops = study_drops(study)
     assert len(drops) == 40
-    assert drops[0] == StudyDrop(key="gap_0.001__rho_10.000", levels={"gap": 0.001, "rho": 10.0},
-                                 density_kg_m3=10.0, overrides={"drop": {"gap_m": 0.001}})
+    assert drops[0] == StudyDrop(key="gap_0.001__rho_10.132", levels={"gap": 0.001, "rho": 10.132},
+                                 density_kg_m3=10.132, overrides={"drop": {"gap_m": 0.001}})
     assert sorted({d.levels["gap"] for d in drops}) == [0.001, 0.01, 0.04, 0.1]
-    assert [d.density_kg_m3 for d in drops[:10]] == [10.0, 13.889, 17.778, 21.667, 25.556, 29.444, 33.333,
-                                                     37.222, 41.111, 45.0]
+    # The campaign's own densities nearest ten even steps over [10, 45] kg/m^3.
+    campaign = pd.read_csv(REPO / "results" / "campaign" / "densities.csv")["density_kg_m3"].to_numpy()
+    nearest = [float(campaign[np.argmin(abs(campaign - target))]) for target in np.linspace(10, 45, 10)]
+    assert [d.density_kg_m3 for d in drops[:10]] == nearest
 
 
 def test_levels_linear_log_and_seeded_random_read_as_their_keys():
@@ -102,3 +111,88 @@ def test_a_bad_study_file_is_refused_naming_the_file_and_the_key(tmp_path, spec,
 def test_an_unknown_study_name_lists_the_known_ones():
     with pytest.raises(ConfigError, match=r"no study 'nope' \(studies/nope.yaml\); known: .*height_density"):
         study_path("nope")
+
+
+# ------------------------------------------------------------------------ where the drops are
+
+CAMPAIGN = workflow_config({})
+CAMPAIGN_KEYS = list(pd.read_csv(REPO / "results" / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"])
+
+
+def planned(path, config=CAMPAIGN, keys=CAMPAIGN_KEYS):
+    return {p.drop.key: p for p in plan(load_study(path, config), config, keys)}
+
+
+def test_the_height_study_reads_its_paper_gap_row_from_the_campaign_and_keeps_the_rest_in_the_store():
+    drops = planned(study_path("height_density"))
+    at_paper_gap = {key: p for key, p in drops.items() if key.startswith("gap_0.001__")}
+    assert [p.folder for p in at_paper_gap.values()] == [f"drops/rho_{p.density_key}" for p in at_paper_gap.values()]
+    assert all(p.in_campaign and p.trajectory == f"trajectories/rho_{p.density_key}.csv.gz" for p in at_paper_gap.values())
+    others = [p for key, p in drops.items() if key not in at_paper_gap]
+    assert len(others) == 30 and not any(p.in_campaign for p in others)
+    for p in others:
+        assert p.folder == f"{STORE_DROPS}/rho_{p.density_key}__{identity.digest({'drop': p.settings, 'density_key': p.density_key})}"
+        assert p.trajectory == f"store/trajectories/{Path(p.folder).name}.csv.gz"
+    assert len({p.folder for p in others}) == 30
+    # A gap changes the drop, not the bed: every drop falls on the campaign's bed.
+    assert {p.bed_folder for p in drops.values()} == {"bed"}
+
+
+def test_two_studies_that_need_the_same_drop_read_one_folder(tmp_path):
+    first = study_file(tmp_path, "first", factors=[{"key": "drop.gap_m", "label": "gap", "values": [0.01, 0.02]},
+                                                   {"key": "density_kg_m3", "label": "rho", "values": [20, 30]}])
+    # Other labels, another order of factors, a base that restates a campaign value.
+    second = study_file(tmp_path, "second", base={"material": {"friction": 0.3}},
+                        factors=[{"key": "density_kg_m3", "label": "density", "values": [30, 40]},
+                                 {"key": "drop.gap_m", "label": "h", "values": [0.02]}])
+    a, b = planned(first), planned(second)
+    assert a["gap_0.02__rho_30.000"].folder == b["density_30.000__h_0.02"].folder
+    assert a["gap_0.02__rho_30.000"].folder != b["density_40.000__h_0.02"].folder
+
+
+def test_a_grown_study_keeps_the_folders_of_its_first_drops(tmp_path):
+    small = study_file(tmp_path, "small", factors=[{"key": "drop.gap_m", "label": "gap", "values": [0.01]}, DENSITY])
+    grown = study_file(tmp_path, "grown", factors=[{"key": "drop.gap_m", "label": "gap", "values": [0.01, 0.03]},
+                                                   {**DENSITY, "values": [20.0, 35.0]}])
+    before, after = planned(small), planned(grown)
+    assert {k: p.folder for k, p in before.items()}.items() <= {k: p.folder for k, p in after.items()}.items()
+    assert len(set(p.folder for p in after.values()) - set(p.folder for p in before.values())) == 3
+
+
+def test_what_a_drop_does_not_read_leaves_its_folder_and_what_the_settle_reads_moves_its_bed(tmp_path):
+    factors = [{"key": "drop.gap_m", "label": "gap", "values": [0.01]}, DENSITY]
+    plain = planned(study_file(tmp_path, "plain", factors=factors))["gap_0.01__rho_20.000"]
+    analysis_only = planned(study_file(tmp_path, "analysis", factors=factors,
+                                       base={"models": {"cv_folds": 3}, "drop": {"capped_drops": "keep"}}))
+    assert analysis_only["gap_0.01__rho_20.000"].folder == plain.folder
+    rougher = planned(study_file(tmp_path, "rough", factors=factors, base={"material": {"friction": 0.5}}))
+    rough = rougher["gap_0.01__rho_20.000"]
+    assert rough.folder != plain.folder
+    assert rough.bed_folder == f"{STORE_BEDS}/{identity.digest(rough.bed_settings)}"
+    assert rough.bed_settings["material"]["friction"] == 0.5
+    # The drops' own time step is a drop setting, not a settle setting.
+    finer = planned(study_file(tmp_path, "finer", factors=factors, base={"simulation": {"drop_timestep_s": 5e-7}}))
+    assert finer["gap_0.01__rho_20.000"].bed_folder == "bed" and finer["gap_0.01__rho_20.000"].folder != plain.folder
+
+
+def test_a_campaign_density_on_independent_beds_is_not_the_study_drop_of_the_shared_bed(tmp_path):
+    independent = workflow_config({"campaign": {"beds": "per_drop"}})
+    path = study_file(tmp_path, factors=[{"key": "density_kg_m3", "label": "rho", "values": [float(CAMPAIGN_KEYS[0])]}])
+    (drop,) = planned(path, independent).values()
+    assert not drop.in_campaign and drop.bed_folder.startswith(STORE_BEDS)
+    (drop,) = planned(path).values()
+    assert drop.in_campaign and drop.folder == f"drops/rho_{CAMPAIGN_KEYS[0]}"
+
+
+def test_a_study_file_elsewhere_is_found_by_its_path_and_named_by_its_stem(tmp_path):
+    path = study_file(tmp_path, "toy_height", factors=[DENSITY])
+    assert study_path(str(path)) == path and load_study(path).name == "toy_height"
+    with pytest.raises(ConfigError, match="not found"):
+        study_path(str(tmp_path / "missing.yaml"))
+    with pytest.raises(ConfigError, match="its name must be lower-case"):
+        load_study(study_file(tmp_path, "Bad-Name", factors=[DENSITY]))
+
+
+def test_impact_scaling_needs_a_gap_factor(tmp_path):
+    with pytest.raises(ConfigError, match="impact_scaling needs a factor drop.gap_m"):
+        load_study(study_file(tmp_path, factors=[DENSITY], analyses=["impact_scaling"]))

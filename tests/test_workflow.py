@@ -318,7 +318,7 @@ def test_a_finished_drop_without_a_record_is_refused_naming_it(reduced_run):
         hidden.rename(record)
     assert result.returncode != 0
     said = result.stdout + result.stderr  # Snakemake prints a dry run's errors to stdout
-    assert f"1 finished drops have no integrity record (rho_{key} in {config['results_dir']}/drops/)" in said
+    assert f"1 finished drops have no integrity record (drops/rho_{key} in {config['results_dir']}/)" in said
     assert "`make records CONFIG=<this config>` records them" in said
 
 

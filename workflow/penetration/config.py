@@ -7,6 +7,7 @@ a bad value is reported with the key that holds it, never by a failed simulation
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from pathlib import Path
 from typing import Any
@@ -22,6 +23,12 @@ SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schem
 
 
 def load_schema() -> dict:
+    return copy.deepcopy(_parsed_schema())
+
+
+@functools.lru_cache(maxsize=1)
+def _parsed_schema() -> dict:
+    # Parsed once per process: a study validates the config of each of its drops.
     with open(SCHEMA_PATH) as stream:
         return yaml.safe_load(stream)
 

@@ -9,7 +9,12 @@ expands it into one StudyDrop per drop, each with a readable key made of its fac
 (e.g. "gap_0.01__rho_27.125"), stable across runs and across growing the study, since a level
 is written from its value alone.
 
-This module plans a study; running its drops and comparing its levels are later stages.
+`plan` says where each drop's files are: a drop whose settings and density are one of the
+campaign's own drops is that drop (results/drops/rho_<key>/, never run twice); any other is
+kept in the store, results/store/drops/rho_<key>__<digest>/, named by the digest of its
+settings (simulation/identity.py), so every study that needs it reads the same folder and a
+study that grows runs only its new drops. Beds likewise: the campaign's bed, or
+results/store/beds/<digest>/ for a study whose factors change the settle.
 """
 from __future__ import annotations
 
@@ -24,11 +29,20 @@ import numpy as np
 import yaml
 
 from penetration.config import ConfigError, load_schema, merge_into, read_config_file, validate, workflow_config
+from penetration.simulation import identity
+from penetration.simulation.beds import SHARED_BED_DIR
 from penetration.simulation.campaign import density_key
 
 SCHEMA_PATH = Path(__file__).resolve().parents[1] / "schemas" / "study.schema.yaml"
 STUDIES_DIR = Path(__file__).resolve().parents[2] / "studies"
+# Relative to results_dir: each study's own tree, and the drops and beds studies share.
+STUDY_TREE = "studies"
+STORE_DROPS = "store/drops"
+STORE_BEDS = "store/beds"
+
 DENSITY_FACTOR = "density_kg_m3"
+# The factor whose levels are the drop heights of the impact_scaling analysis.
+HEIGHT_FACTOR = "drop.gap_m"
 # The config sections a drop's simulation reads: a factor is one of their keys.
 FACTOR_SECTIONS = ("bed", "material", "simulation", "drop")
 # A drop's key: label_value parts joined by "__", then the replicate's shift if there are several.
@@ -112,6 +126,8 @@ def _check_spec(spec: dict, path: Path) -> None:
         levels = [level_text(v) for v in factor_levels(factor)]
         if len(set(levels)) != len(levels):
             raise ConfigError(f"study file {path}: key 'factors.{i}': factor '{factor['label']}' repeats a level")
+    if "impact_scaling" in spec.get("analyses", []) and HEIGHT_FACTOR not in [f["key"] for f in spec["factors"]]:
+        raise ConfigError(f"study file {path}: key 'analyses': impact_scaling needs a factor {HEIGHT_FACTOR}")
     design = spec.get("design", {"kind": "full_factorial"})
     if design["kind"] == "table":
         for j, row in enumerate(design.get("rows") or []):
@@ -124,18 +140,28 @@ def _check_spec(spec: dict, path: Path) -> None:
         raise ConfigError(f"study file {path}: key 'design.rows': only a table design has rows")
 
 
-def load_study(path: str | Path) -> Study:
+def load_study(path: str | Path, campaign_config: dict | None = None) -> Study:
     """A study file, checked: its schema, its factor keys, and the config of every one of its
-    drops (so that a bad level is refused, naming its key, before any job)."""
+    drops (so that a bad level is refused, naming its key, before any job).
+
+    campaign_config: the validated config the study's base is merged onto (the workflow's
+    config, e.g. with a reduced bed); config.yaml if None.
+    """
     path = Path(path)
+    if not re.fullmatch(r"[a-z][a-z0-9_]*", path.stem):
+        raise ConfigError(f"study file {path}: its name must be lower-case letters, digits and _ (it names results/studies/<name>/)")
     spec = read_config_file(path)
     _check_spec(spec, path)
     spec = copy.deepcopy(spec)
     spec.setdefault("base", {})
     spec.setdefault("design", {"kind": "full_factorial"})
     spec.setdefault("replicates", {"release_x_offsets_um": [0]})
+    spec.setdefault("analyses", [])
     try:
-        config = workflow_config(copy.deepcopy(spec["base"]))
+        if campaign_config is None:
+            config = workflow_config(copy.deepcopy(spec["base"]))
+        else:
+            config = validate(_merged(campaign_config, spec["base"]))
     except ConfigError as error:
         raise ConfigError(f"study file {path}: base: {error}") from None
     study = Study(name=path.stem, path=path, spec=spec, config=config)
@@ -200,9 +226,82 @@ def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool
 
 
 def study_path(name: str) -> Path:
-    """studies/<name>.yaml; ConfigError if there is no such study."""
+    """studies/<name>.yaml, or a study file elsewhere given by its path (ending in .yaml);
+    ConfigError if there is no such study."""
+    if name.endswith((".yaml", ".yml")):
+        path = Path(name)
+        if not path.is_file():
+            raise ConfigError(f"study file {name}: not found")
+        return path
     path = STUDIES_DIR / f"{name}.yaml"
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name) or not path.exists():
         known = sorted(p.stem for p in STUDIES_DIR.glob("*.yaml"))
         raise ConfigError(f"no study '{name}' (studies/{name}.yaml); known: {', '.join(known) or 'none'}")
     return path
+
+
+@dataclass(frozen=True)
+class PlannedDrop:
+    """A study drop and where its files are, relative to results_dir."""
+    drop: StudyDrop
+    density_key: str
+    folder: str  # drops/rho_<key> (a campaign drop) or store/drops/rho_<key>__<digest>
+    bed_folder: str  # the campaign's bed ("bed") or store/beds/<digest>
+    settings: dict  # what the drop reads from the config (identity.drop_settings)
+    bed_settings: dict  # what its bed's settle reads (identity.settle_settings)
+
+    @property
+    def in_campaign(self) -> bool:
+        return not self.folder.startswith(STORE_DROPS)
+
+    @property
+    def trajectory(self) -> str:
+        """The parsed trajectory, relative to results_dir."""
+        name = Path(self.folder).name
+        return f"trajectories/{name}.csv.gz" if self.in_campaign else f"store/trajectories/{name}.csv.gz"
+
+
+def factor_label(study: Study, key: str) -> str:
+    """The label of the study's factor on config key `key` (or density_kg_m3)."""
+    return next(f["label"] for f in study.spec["factors"] if f["key"] == key)
+
+
+def drop_config(study: Study, drop: StudyDrop) -> dict:
+    """The validated config one drop of the study runs with."""
+    return validate(_merged(study.config, drop.overrides))
+
+
+def plan(study: Study, campaign_config: dict, campaign_density_keys) -> list[PlannedDrop]:
+    """Where every drop of the study is (see the module docstring).
+
+    campaign_config: the workflow's config; campaign_density_keys: the keys of its drops (the
+    campaign table and its extra drops), which a study drop with the same settings reuses.
+    """
+    shared_bed = campaign_config["campaign"].get("beds", "shared") == "shared"
+    campaign_drop = identity.drop_settings(campaign_config)
+    campaign_bed = identity.settle_settings(campaign_config)
+    campaign_keys = set(campaign_density_keys)
+    planned = []
+    for drop in study_drops(study):
+        config = drop_config(study, drop)
+        settings, bed_settings = identity.drop_settings(config), identity.settle_settings(config)
+        key = density_key(drop.density_kg_m3)
+        on_campaign_bed = shared_bed and bed_settings == campaign_bed
+        bed_folder = SHARED_BED_DIR if on_campaign_bed else f"{STORE_BEDS}/{identity.digest(bed_settings)}"
+        if on_campaign_bed and settings == campaign_drop and key in campaign_keys:
+            folder = f"drops/rho_{key}"
+        else:
+            # The bed's settings are part of the drop's (bed, material, simulation sections).
+            folder = f"{STORE_DROPS}/rho_{key}__{identity.digest({'drop': settings, 'density_key': key})}"
+        planned.append(PlannedDrop(drop, key, folder, bed_folder, settings, bed_settings))
+    return planned
+
+
+def plan_table(planned: list[PlannedDrop]) -> list[dict]:
+    """One row per drop: its key, its factor levels, its density and where its files are."""
+    rows = []
+    for index, p in enumerate(planned):
+        rows.append({"drop_id": index, "study_key": p.drop.key, **{f"level_{label}": value for label, value in p.drop.levels.items()},
+                     "density_key": p.density_key, "release_x_offset_m": p.drop.release_x_offset_m,
+                     "drop_folder": p.folder, "bed_folder": p.bed_folder, "in_campaign": p.in_campaign})
+    return rows

@@ -68,6 +68,28 @@ DROP_COLUMNS = (
     Column("included", "", "whether the drop enters the models"),
 )
 
+# A study's drops table (studies/<name>.yaml): the campaign's columns, then these, then one
+# column level_<label> per factor (the factor's value for the drop, SI units).
+STUDY_DROP_COLUMNS = (
+    Column("study_key", "", "the drop's key in its study, its factor levels (e.g. gap_0.01__rho_27.125)"),
+    Column("release_x_offset_m", "m", "shift of the release point from the box centre (replicates)"),
+    Column("release_gap_m", "m", "clearance of the intruder's lowest point above y_sup at release"),
+    Column("impact_speed_m_s", "m/s", "free-fall speed at the geometric contact time, g t_c"),
+    Column("window_shift_s", "s", "start of the reference-gap windows: when the intruder falls past the reference gap"),
+    Column("floor_clearance_m", "m", "height of the intruder's lowest point above the bottom wall at its deepest"),
+    Column("drop_folder", "", "the drop's folder under results_dir (the campaign's, or the shared store)"),
+    Column("bed_folder", "", "the folder of its bed under results_dir"),
+    Column("in_campaign", "", "whether the drop is one of the campaign's own drops"),
+)
+LEVEL_PREFIX = "level_"
+# Where a study's feature windows start (features.csv column window_origin). At the paper's gap
+# both are the same windows; a higher drop reaches the bed later, so the windows from release
+# would see only free fall.
+WINDOW_ORIGINS = {
+    "release": "t = 0 at the release, as in the paper",
+    "reference_gap": "t = 0 when the intruder's lowest point falls past the reference gap (the paper's) above y_sup",
+}
+
 # ----------------------------------------------------------------------------------- features
 
 

@@ -20,6 +20,8 @@ from penetration.simulation.beds import settle_settings as settle_settings_of_be
 from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
 from penetration.config import check_consistency, normalise_execution_keys
+from penetration.simulation import identity
+from penetration.simulation.identity import SIMULATION_SECTIONS, canonical
 from penetration.config import validate as validate_config
 
 # A closed terminal sends SIGHUP, which would end Snakemake at once and leave its lock behind:
@@ -29,6 +31,8 @@ if workflow.is_main_process:
 
 # One line per bad key, naming it (penetration/config.py), before Snakemake's own validation,
 # which fills the defaults but reports a schema error as a multi-line dump of the schema.
+# `--config study=<name>` chooses a study (study.smk); it is not a key of the campaign's config.
+STUDY_NAME = config.pop("study", None)
 validate_config(config)
 validate(config, schema="../schemas/config.schema.yaml")
 check_consistency(config)
@@ -61,7 +65,8 @@ for _bed_dir in BED_DIRS if workflow.is_main_process else []:
 # drop with every output but no record is refused: it predates the records (`make records`)
 # or its record was deleted.
 _unrecorded = []
-for _folder in sorted(Path(RESULTS, "drops").glob("rho_*")) if workflow.is_main_process else []:
+_drop_folders = [*Path(RESULTS, "drops").glob("rho_*"), *Path(RESULTS, "store", "drops").glob("rho_*")]
+for _folder in sorted(_drop_folders) if workflow.is_main_process else []:
     _state, _differences = record_state(_folder, DROP_FILES)
     _record, _set_aside = _folder / RECORD_NAME, _folder / SET_ASIDE_RECORD_NAME
     if _state == "differs":
@@ -71,16 +76,14 @@ for _folder in sorted(Path(RESULTS, "drops").glob("rho_*")) if workflow.is_main_
     elif _state == "matches" and _set_aside.exists() and not _record.exists():
         os.replace(_set_aside, _record)
     elif _state == "unrecorded":
-        _unrecorded.append(_folder.name)
+        _unrecorded.append(_folder.relative_to(RESULTS).as_posix())
 if _unrecorded:
     raise WorkflowError(
         f"{len(_unrecorded)} finished drops have no integrity record ({', '.join(_unrecorded[:3])}"
-        f"{', ...' if len(_unrecorded) > 3 else ''} in {RESULTS}/drops/). No job was started. If their files are "
+        f"{', ...' if len(_unrecorded) > 3 else ''} in {RESULTS}/). No job was started. If their files are "
         f"the drops' own, `make records CONFIG=<this config>` records them; otherwise delete those folders to rerun them."
     )
 MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
-# The config sections LIGGGHTS reads: params of the settle and of the drops.
-SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
 
 
 def bed_of_drop(wildcards):
@@ -100,27 +103,10 @@ def script_code(name):
     return [str(path) for path in import_closure(SCRIPTS / f"{name}.py")]
 
 
-def canonical(value):
-    """Nested dicts with sorted keys: Snakemake compares params including key order, so the
-    same config written in another key order must not look changed (and rerun every drop)."""
-    if isinstance(value, dict):
-        return {key: canonical(value[key]) for key in sorted(value)}
-    if isinstance(value, list):
-        return [canonical(item) for item in value]
-    return value
-
-
 def config_sections(*names, omit=()):
-    """The named config sections, passed as params so that a change to them reruns the rule.
-
-    omit: dotted keys the rule does not use, e.g. "drop.capped_drops" (a dataset policy that
-    must not rerun the drops).
-    """
-    sections = {name: dict(config[name]) for name in names}
-    for dotted in omit:
-        section, _, key = dotted.partition(".")
-        sections[section].pop(key, None)
-    return canonical(sections)
+    """The named config sections, passed as params so that a change to them reruns the rule
+    (penetration/simulation/identity.py); omit: dotted keys the rule does not use."""
+    return identity.config_sections(config, *names, omit=omit)
 
 
 def window_ms(window_s):
@@ -131,9 +117,7 @@ def settle_settings(wildcards):
     """Params of settle_bed: the simulation sections (not the drops' time step, which does not
     change a bed) with the bed's own seed (a shared bed keeps bed.seed, penetration/simulation/beds.py)."""
     return settle_settings_of_bed(
-        config_sections(*SIMULATION_SECTIONS, omit=["simulation.drop_timestep_s"]),
-        bed_id_of_dir(wildcards.bed_dir),
-        BED_COUNT,
+        identity.settle_settings(config), bed_id_of_dir(wildcards.bed_dir), BED_COUNT
     )
 
 

@@ -67,7 +67,7 @@ rule drop:
     resources:
         **simulation_resources(config, "drop"),
     params:
-        settings=config_sections(*SIMULATION_SECTIONS, "drop", omit=["drop.capped_drops"]),
+        settings=identity.drop_settings(config),
     script:
         "../scripts/drop.py"
 

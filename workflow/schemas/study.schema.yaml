@@ -79,6 +79,15 @@ properties:
         minItems: 1
         description: "kind table: one mapping of factor label to value per drop"
         items: {type: object, additionalProperties: {type: number}}
+  analyses:
+    type: array
+    uniqueItems: true
+    default: []
+    description: >-
+      analyses beyond the comparison every study gets; impact_scaling (a study with a
+      drop.gap_m factor): the depth and stopping-time scaling laws and the Katsuragi-Durian
+      bed constant per height (penetration/learning/impact_scaling.py)
+    items: {enum: [impact_scaling]}
   replicates:
     type: object
     additionalProperties: false

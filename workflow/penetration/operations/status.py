@@ -1,8 +1,9 @@
 """One-screen summary of a campaign, read only from what is on disk.
 
 Works while `make` runs in another terminal and after an interrupted run:
-`python -m penetration.operations.status [--configfile config.yaml] [--jobs 2]` (or `make status`).
-A drop is
+`python -m penetration.operations.status [--configfile config.yaml] [--jobs 2] [--study NAME]`
+(or `make status`, `make status NAME=<study>`): with a study, its drops (the campaign's own
+and those of the shared store, by their study keys), its beds and its tree. A drop is
 - done:        its integrity record (written last) exists and every output matches it;
 - damaged:     an output differs from the record, is missing, or the record is damaged: `make`
                reruns that drop alone (common.smk forces it; rule all asks for every output);
@@ -24,8 +25,9 @@ from pathlib import Path
 from penetration.config import ConfigError, load_workflow_config
 from penetration.runtime import MalformedFileError, read_json, record_path
 from penetration.simulation.beds import bed_count, bed_dir
-from penetration.simulation.campaign import campaign_table
+from penetration.simulation.campaign import campaign_table, density_key
 from penetration.simulation.records import DROP_FILES, bed_damage, record_state
+from penetration.study import STUDY_TREE, load_study, plan, study_path
 
 
 @dataclass
@@ -89,13 +91,14 @@ def finished_drop(folder: Path) -> tuple[dict | None, str | None]:
     return (None, f"stop.json lacks {', '.join(lacking)}") if lacking else (record, None)
 
 
-def drop_state(results: Path, key: str, now: float, stale_s: float) -> str:
-    """'done', 'damaged', 'interrupted', 'failed', 'running' or 'todo' (module docstring)."""
-    folder = results / "drops" / f"rho_{key}"
-    log = results / "logs" / "drops" / f"rho_{key}.log"
-    if (folder / "stop.json").exists() or record_path(folder) is not None:
+def drop_state(results: Path, key: str, now: float, stale_s: float, folder: str | None = None) -> str:
+    """'done', 'damaged', 'interrupted', 'failed', 'running' or 'todo' (module docstring) of the
+    campaign drop of density key `key`, or of the drop in results/<folder> (a study's)."""
+    folder = folder or f"drops/rho_{key}"
+    log = results / "logs" / f"{folder}.log"
+    if (results / folder / "stop.json").exists() or record_path(results / folder) is not None:
         return "done"  # or damaged: collect reads the outputs
-    errors = _runner_errors(results / "logs" / "drops" / f"rho_{key}.runner.log")
+    errors = _runner_errors(results / "logs" / f"{folder}.runner.log")
     if "interrupted" in errors:
         return "interrupted"
     if errors:
@@ -109,24 +112,42 @@ def _newest_mtime(paths) -> float:
     return max((p.stat().st_mtime for p in paths if p.exists()), default=0.0)
 
 
-def collect(config: dict, stale_s: float = 120.0, now: float | None = None) -> CampaignStatus:
+def collect(config: dict, stale_s: float = 120.0, now: float | None = None, study: str | None = None) -> CampaignStatus:
+    """The campaign's status, or with `study` (a name or a study file) that study's."""
     results = Path(config["results_dir"])
-    keys = list(campaign_table(config["campaign"])["density_key"])
     now = time.time() if now is None else now
+    if study is None:
+        keys = list(campaign_table(config["campaign"])["density_key"])
+        n_beds = bed_count(config["campaign"]["beds"], len(keys))
+        folders = {key: f"drops/rho_{key}" for key in keys}
+        beds = [bed_dir(k, n_beds) for k in range(n_beds)]
+        tree = results
+        # With independent beds the campaign ends at its models (Snakefile, rule all).
+        stages = [("dataset", "dataset/drops.csv"), ("models", "models/sweep.csv"),
+                  *([("report", "report/report.pdf")] if n_beds == 1 else [])]
+    else:
+        loaded = load_study(study_path(study), config)
+        extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
+        planned = plan(loaded, config, [*campaign_table(config["campaign"])["density_key"], *extra])
+        keys = [p.drop.key for p in planned]
+        folders = {p.drop.key: p.folder for p in planned}
+        beds = sorted({p.bed_folder for p in planned})
+        tree = results / STUDY_TREE / loaded.name
+        stages = [("dataset", "dataset/drops.csv"), ("comparison", "comparison/scores.csv"),
+                  ("report", "report/report.pdf")]
     status = CampaignStatus(total=len(keys))
-    n_beds = bed_count(config["campaign"]["beds"], len(keys))
-    bed_states = [settle_state(results, bed_dir(k, n_beds), now, stale_s) for k in range(n_beds)]
-    if n_beds == 1:
+    bed_states = [settle_state(results, folder, now, stale_s) for folder in beds]
+    if len(beds) == 1:
         status.settle = bed_states[0]
     else:
         counts = {state: bed_states.count(state) for state in dict.fromkeys(bed_states)}
-        status.settle = f"{n_beds} beds: " + ", ".join(f"{n} {state}" for state, n in counts.items())
+        status.settle = f"{len(beds)} beds: " + ", ".join(f"{n} {state}" for state, n in counts.items())
     for key in keys:
-        state = drop_state(results, key, now, stale_s)
+        state = drop_state(results, key, now, stale_s, folders[key])
         if state != "done":
             getattr(status, state).append(key)
             continue
-        record, damage = finished_drop(results / "drops" / f"rho_{key}")
+        record, damage = finished_drop(results / folders[key])
         if damage == "unrecorded":
             status.unrecorded.append(key)
             continue
@@ -137,13 +158,9 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None) -> C
         status.wall_times_s.append(record["wall_time_s"])
         if record["stop_reason"] == "capped":
             status.capped.append(key)
-    stops = [results / "drops" / f"rho_{k}" / "stop.json" for k in keys]
-    upstream = _newest_mtime(stops)
-    # With independent beds the campaign ends at its models (Snakefile, rule all).
-    stages = [("dataset", results / "dataset" / "drops.csv"), ("models", results / "models" / "sweep.csv")]
-    if n_beds == 1:
-        stages.append(("report", results / "report" / "report.pdf"))
-    for stage, artifact in stages:
+    upstream = _newest_mtime([results / folders[k] / "stop.json" for k in keys])
+    for stage, relative in stages:
+        artifact = tree / relative
         if not artifact.exists():
             status.stages[stage] = "missing"
         elif len(status.done) < len(keys) or artifact.stat().st_mtime < upstream:
@@ -170,7 +187,7 @@ def render(status: CampaignStatus, jobs: int) -> str:
     if status.running:
         lines.append("running: " + ", ".join(status.running))
     if status.failed:
-        lines.append("failed: " + ", ".join(status.failed) + "  (see results/logs/drops/rho_<key>.log)")
+        lines.append("failed: " + ", ".join(status.failed) + "  (see the drop's log under results/logs/)")
     if status.interrupted:
         lines.append("interrupted: " + ", ".join(status.interrupted) + "  (`make` runs them again)")
     for key, what in status.damaged.items():
@@ -188,14 +205,16 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configfile", default="config.yaml")
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--study", default=None, help="a study's name (studies/<name>.yaml) or study file")
     parser.add_argument("--stale-seconds", type=float, default=120.0,
                         help="a log silent for longer than this counts as a dead run")
     args = parser.parse_args(argv)
     try:
         config = load_workflow_config(args.configfile)
+        status = collect(config, args.stale_seconds, study=args.study)
     except ConfigError as error:
         raise SystemExit(f"status: {error}") from None
-    print(render(collect(config, args.stale_seconds), args.jobs))
+    print(render(status, args.jobs))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,126 @@
+"""One comparison for every study: per factor level, the ensemble and the models.
+
+- `level_statistics`: for each factor and each of its levels, the number of drops, the mean of
+  the label and of each feature with its standard error, their spread (sd), and the level's
+  difference from the factor's first level as a z-score against the chaos floor: the spread
+  that replicate drops differing only by a micrometre shift of the release point show
+  (learning/noise_floor.py). |z| < 2 is a difference the chaos of one drop can make.
+- `model_scores`: the paper's models (Ridge, Random Forest on the six features) under the
+  paper's protocol (the seeded 80/20 split), and level-wise: for each factor but the density,
+  trained on the drops of every other level and tested on one (leave one level out), and
+  trained on one level and tested on all others (transfer from one level). Both for each window
+  origin (study_dataset.py).
+
+A study's figure (publish/study_figures.py) and its report section read these two tables.
+"""
+from __future__ import annotations
+
+import math
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from penetration.learning.models import error_scores, hyperparameter_grids, split_drop_ids, tune, window_table
+from penetration.vocabulary import FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MODEL_KEYS, WINDOW_ORIGINS
+
+QUANTITIES = (LABEL_COLUMN, *FEATURE_COLUMNS)
+LEVEL_COLUMNS = ["window_origin", "factor", "level", "quantity", "n", "mean", "se", "sd", "difference", "z_chaos"]
+SCORE_COLUMNS = ["window_origin", "protocol", "factor", "level", "model", "n_train", "n_test", "cv_r2_mean",
+                 "test_r2", "test_mae_m", "test_rmse_m"]
+# At least this many training drops for a grid search with the config's CV folds.
+MIN_TRAIN_PER_FOLD = 2
+
+
+def chaos_floor(noise_floor: Mapping | None) -> dict[str, float]:
+    """Within-ensemble sd of the label and of each feature (SI units) from noise_floor.json;
+    empty when no replicate drops were run."""
+    if not noise_floor or not noise_floor.get("available"):
+        return {}
+    floor = {LABEL_COLUMN: float(noise_floor["pooled_label_sd_m"])}
+    for column, values in noise_floor.get("features", {}).items():
+        floor[column] = float(values["pooled_within_sd"])
+    return floor
+
+
+def factor_labels(drops: pd.DataFrame) -> list[str]:
+    """The study's factor labels, from its level_<label> columns, in key order."""
+    return [c.removeprefix(LEVEL_PREFIX) for c in drops.columns if c.startswith(LEVEL_PREFIX)]
+
+
+def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, origin: str) -> pd.DataFrame:
+    """Included drops with their features of one window and origin, the label and the levels."""
+    if origin not in WINDOW_ORIGINS:
+        raise ValueError(f"unknown window origin {origin!r}; expected one of {sorted(WINDOW_ORIGINS)}")
+    rows = features[features["window_origin"] == origin]
+    levels = [f"{LEVEL_PREFIX}{label}" for label in factor_labels(drops)]
+    usable = drops[drops["drop_id"].isin(rows["drop_id"])]
+    table = window_table(usable, rows, window_s)
+    return table.merge(drops[["drop_id", *levels]], on="drop_id", validate="one_to_one")
+
+
+def level_statistics(table: pd.DataFrame, factors: Sequence[str], floor: Mapping[str, float],
+                     origin: str) -> pd.DataFrame:
+    """Rows of LEVEL_COLUMNS for every factor, level and quantity of one window origin."""
+    rows = []
+    for factor in factors:
+        column = f"{LEVEL_PREFIX}{factor}"
+        levels = sorted(table[column].unique())
+        reference = table[table[column] == levels[0]]
+        for level in levels:
+            part = table[table[column] == level]
+            for quantity in QUANTITIES:
+                values = part[quantity].to_numpy(float)
+                n = len(values)
+                sd = float(np.std(values, ddof=1)) if n > 1 else math.nan
+                difference = float(values.mean() - reference[quantity].mean())
+                chaos = floor.get(quantity)
+                z = (difference / (chaos * math.sqrt(1 / n + 1 / len(reference)))
+                     if chaos and level != levels[0] else math.nan)
+                rows.append({"window_origin": origin, "factor": factor, "level": float(level), "quantity": quantity,
+                             "n": n, "mean": float(values.mean()), "se": sd / math.sqrt(n) if n > 1 else math.nan,
+                             "sd": sd, "difference": difference, "z_chaos": z})
+    return pd.DataFrame(rows, columns=LEVEL_COLUMNS)
+
+
+def _fit_and_score(train: pd.DataFrame, test: pd.DataFrame, models_config: Mapping) -> list[dict]:
+    """Both models tuned on `train` and scored on `test`; no rows where the drops are too few
+    for two CV folds or for a test R^2 (fewer than two test drops)."""
+    grids = hyperparameter_grids(models_config)
+    folds = min(int(models_config["cv_folds"]), len(train) // MIN_TRAIN_PER_FOLD)
+    if folds < 2 or len(test) < 2:
+        return []
+    settings = dict(models_config, cv_folds=folds)
+    rows = []
+    for model in MODEL_KEYS:
+        tuned = tune(model, train[FEATURE_COLUMNS], train[LABEL_COLUMN].to_numpy(), grids[model], settings)
+        predicted = tuned.pipeline.predict(test[FEATURE_COLUMNS])
+        rows.append({"model": model, "n_train": len(train), "n_test": len(test), "cv_r2_mean": tuned.cv_r2_mean,
+                     **error_scores(test[LABEL_COLUMN].to_numpy(), predicted)})
+    return rows
+
+
+def model_scores(table: pd.DataFrame, factors: Sequence[str], models_config: Mapping, origin: str) -> pd.DataFrame:
+    """Rows of SCORE_COLUMNS: the paper's protocol, then level-wise splits of each of `factors`
+    (the caller leaves out the density, whose levels the models must never be split by)."""
+    rows = []
+    if len(table) < 2:
+        return pd.DataFrame(rows, columns=SCORE_COLUMNS)
+    train_ids, test_ids = split_drop_ids(table["drop_id"], float(models_config["test_fraction"]),
+                                         int(models_config["split_seed"]))
+    indexed = table.set_index("drop_id")
+    for row in _fit_and_score(indexed.loc[train_ids], indexed.loc[test_ids], models_config):
+        rows.append({"window_origin": origin, "protocol": "paper_split", "factor": "", "level": math.nan, **row})
+    for factor in factors:
+        column = f"{LEVEL_PREFIX}{factor}"
+        levels = sorted(table[column].unique())
+        if len(levels) < 2:
+            continue
+        for level in levels:
+            held = table[column] == level
+            for protocol, train, test in (("leave_level_out", table[~held], table[held]),
+                                          ("train_on_level", table[held], table[~held])):
+                for row in _fit_and_score(train, test, models_config):
+                    rows.append({"window_origin": origin, "protocol": protocol, "factor": factor,
+                                 "level": float(level), **row})
+    return pd.DataFrame(rows, columns=SCORE_COLUMNS)

@@ -1,0 +1,169 @@
+"""The generated TeX of a study's report: macros (numbers and flags) and table bodies.
+
+The prose is in report/studies/ (study.tex, and impact_scaling.tex for a study with that
+analysis); it quotes only the macros written here and branches on their flags. Names of the
+macros: letters only (publish/report.py Macros).
+"""
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
+from penetration.vocabulary import (FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, WINDOW_ORIGINS,
+                                    feature)
+
+ORIGIN_MACROS = {"release": "Release", "reference_gap": "ReferenceGap"}
+PROTOCOL_TEXT = {"paper_split": "paper's 80/20 split", "leave_level_out": "leave this level out",
+                 "train_on_level": "train on this level only"}
+# Where the density law is fitted in the prose: a fitted exponent "agrees" with the law when the
+# law's value lies inside its interval.
+Z_CHAOS_LIMIT = 2.0
+
+
+def _camel(text: str) -> str:
+    return "".join(part.capitalize() for part in text.replace(".", "_").split("_") if part.isalpha())
+
+
+def level_text(value: float, key: str) -> str:
+    """A level as the tables show it: gaps in mm, densities in kg/m^3, others as written."""
+    if key.endswith("_m"):
+        return f"{value * MM_PER_M:g}\\,mm"
+    return f"{value:g}"
+
+
+def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame, scores: pd.DataFrame,
+                 window_s: float) -> Macros:
+    m = Macros()
+    m.add("StudyName", tex_escape(name))
+    m.add("StudyDescription", tex_escape(spec["description"]))
+    m.add("StudyDrops", fmt_int(summary["drops"]))
+    m.add("StudyCampaignDrops", fmt_int(summary["in_campaign"]))
+    m.add("StudyNewDrops", fmt_int(summary["drops"] - summary["in_campaign"]))
+    m.add("StudyIncludedDrops", fmt_int(int(drops["included"].sum())))
+    m.add("StudyWindowMs", f"{window_s * 1e3:g}")
+    m.add("StudyReferenceGapMm", f"{summary['reference_gap_m'] * MM_PER_M:g}")
+    factors = [f"{tex_escape(f['label'])} (\\texttt{{{tex_escape(f['key'])}}}, "
+               f"{drops[LEVEL_PREFIX + f['label']].nunique()} levels)" for f in summary["factors"]]
+    m.add("StudyFactors", "; ".join(factors))
+    replicates = spec.get("replicates", {}).get("release_x_offsets_um", [0])
+    m.add("StudyReplicates", fmt_int(len(replicates)))
+    m.flag("StudyHasReplicates", len(replicates) > 1)
+    for origin, macro in ORIGIN_MACROS.items():
+        paper = scores[(scores["window_origin"] == origin) & (scores["protocol"] == "paper_split")]
+        for model, model_macro in (("ridge", "Ridge"), ("random_forest", "Forest")):
+            row = paper[paper["model"] == model]
+            m.add(f"Study{model_macro}TestRsq{macro}", fmt_r2(float(row["test_r2"].iloc[0]) if len(row) else None))
+            for protocol, protocol_macro in (("train_on_level", "TrainOnLevel"), ("leave_level_out", "LeaveLevelOut")):
+                split = scores[(scores["window_origin"] == origin) & (scores["protocol"] == protocol)
+                               & (scores["model"] == model)]["test_r2"]
+                for end, value in (("Min", split.min() if len(split) else None), ("Max", split.max() if len(split) else None)):
+                    m.add(f"Study{model_macro}{protocol_macro}Rsq{macro}{end}", fmt_r2(value))
+    m.flag("StudyHasScores", not scores.empty)
+    m.flag("StudyHasLevelSplits", bool((scores["protocol"] != "paper_split").any()))
+    m.flag("StudyHasImpactScaling", "impact_scaling" in spec.get("analyses", []))
+    return m
+
+
+def levels_table(levels: pd.DataFrame, summary: Mapping, origin: str) -> str:
+    """Rows: factor, level, n, d_pen mean +- SE and sd (mm), its z against the chaos floor,
+    y and vy at T (mean +- SE)."""
+    keys = {f["label"]: f["key"] for f in summary["factors"]}
+    rows = levels[levels["window_origin"] == origin]
+    lines = []
+    for factor in keys:
+        part = rows[rows["factor"] == factor]
+        for level in sorted(part["level"].unique()):
+            at = part[part["level"] == level].set_index("quantity")
+            label, y, vy = at.loc[LABEL_COLUMN], at.loc["y_m"], at.loc["vy_m_s"]
+            cells = [tex_escape(factor), level_text(level, keys[factor]), fmt_int(label["n"]),
+                     f"{fmt_mm(label['mean'])}\\,$\\pm$\\,{fmt_mm(label['se'])}", fmt_mm(label["sd"]),
+                     tex_number(label["z_chaos"], 1),
+                     f"{fmt_mm(y['mean'])}\\,$\\pm$\\,{fmt_mm(y['se'], 3)}",
+                     f"{tex_number(vy['mean'], 3)}\\,$\\pm$\\,{tex_number(vy['se'], 3)}"]
+            lines.append(" & ".join(cells) + r" \\")
+        lines.append(r"\midrule")
+    return "\n".join(lines[:-1]) + "\n"
+
+
+def scores_table(scores: pd.DataFrame, summary: Mapping) -> str:
+    """Rows: window origin, protocol, level, model, n train / test, CV R^2, test R^2, MAE, RMSE (mm)."""
+    keys = {f["label"]: f["key"] for f in summary["factors"]}
+    lines = []
+    for origin in WINDOW_ORIGINS:
+        part = scores[scores["window_origin"] == origin]
+        if part.empty:
+            continue
+        for row in part.itertuples():
+            level = "" if row.protocol == "paper_split" else f"{tex_escape(row.factor)} = {level_text(row.level, keys[row.factor])}"
+            cells = [tex_escape(origin.replace("_", " ")), PROTOCOL_TEXT[row.protocol], level, MODEL_NAMES[row.model],
+                     f"{row.n_train}/{row.n_test}", fmt_r2(row.cv_r2_mean), fmt_r2(row.test_r2),
+                     fmt_mm(row.test_mae_m), fmt_mm(row.test_rmse_m)]
+            lines.append(" & ".join(cells) + r" \\")
+        lines.append(r"\midrule")
+    return "\n".join(lines[:-1]) + "\n"
+
+
+def impact_macros(fit: Mapping, exponents: pd.DataFrame, stopping: pd.DataFrame, kd: pd.DataFrame,
+                  campaign_kd: Mapping | None) -> Macros:
+    """campaign_kd: the campaign's Katsuragi-Durian fit (beyond/kd/fit.json), or None."""
+    m = Macros()
+    m.add("ImpactDrops", fmt_int(fit["n"]))
+    m.add("ImpactReachedFloor", fmt_int(fit["reached_floor"]))
+    m.add("ImpactFloorLimitMm", f"{fit['floor_clearance_limit_m'] * MM_PER_M:g}")
+    m.add("ImpactConfidencePercent", f"{fit['confidence'] * 100:g}")
+    for part, macro in (("density_ratio", "Density"), ("drop_distance", "Distance")):
+        m.add(f"Impact{macro}Exponent", tex_number(fit[f"{part}_exponent"], 2))
+        m.add(f"Impact{macro}Low", tex_number(fit[f"{part}_low"], 2))
+        m.add(f"Impact{macro}High", tex_number(fit[f"{part}_high"], 2))
+        m.add(f"Impact{macro}Law", f"{fit[f'law_{part}_exponent']:.2g}" if part == "density_ratio" else "1/3")
+        m.flag(f"Impact{macro}LawInside", fit[f"{part}_low"] <= fit[f"law_{part}_exponent"] <= fit[f"{part}_high"])
+    m.add("ImpactFitRsq", fmt_r2(fit["r2"]))
+    m.add("ImpactPrefactorMm", tex_number(fit["prefactor_m"] * MM_PER_M, 2))
+    per_gap = exponents[exponents["exponent_of"] == "density_ratio"]
+    m.add("ImpactDensityExponentMin", tex_number(per_gap["exponent"].min(), 2))
+    m.add("ImpactDensityExponentMax", tex_number(per_gap["exponent"].max(), 2))
+    m.flag("ImpactDensityExponentFalls", bool(len(per_gap) > 1 and np.all(np.diff(per_gap.sort_values("level")["exponent"]) < 0)))
+    per_density = exponents[exponents["exponent_of"] == "drop_distance"]
+    m.add("ImpactDistanceExponentMin", tex_number(per_density["exponent"].min(), 2))
+    m.add("ImpactDistanceExponentMax", tex_number(per_density["exponent"].max(), 2))
+    m.add("ImpactStopRatioMin", tex_number(stopping["stop_ratio_mean"].min(), 1))
+    m.add("ImpactStopRatioMax", tex_number(stopping["stop_ratio_mean"].max(), 1))
+    m.add("ImpactStopLaw", f"{fit['law_stop_ratio']:g}")
+    m.add("ImpactEllMin", tex_number(kd["ell_m_s2"].min(), 1))
+    m.add("ImpactEllMax", tex_number(kd["ell_m_s2"].max(), 1))
+    # Height-independent: one value lies inside every gap's interval.
+    m.flag("ImpactEllCommon", bool(kd["low"].max() <= kd["high"].min()))
+    m.add("ImpactCampaignEll", tex_number(campaign_kd["ell_m_s2"], 1) if campaign_kd else "n/a")
+    m.add("ImpactCampaignEllDrops", fmt_int(campaign_kd["n_train"]) if campaign_kd else "n/a")
+    return m
+
+
+def exponents_table(exponents: pd.DataFrame) -> str:
+    """Rows: the exponent fitted at one gap (density ratio) or one density (drop distance)."""
+    lines = []
+    for of, group, unit in (("density_ratio", "gap_m", "mm"), ("drop_distance", "density_kg_m3", "kg/m$^3$")):
+        part = exponents[exponents["exponent_of"] == of]
+        for row in part.itertuples():
+            level = f"{row.level * MM_PER_M:g}" if group == "gap_m" else f"{row.level:g}"
+            what = r"$\rho_{\mathrm{intr}}/\rho_{\mathrm{grain}}$" if of == "density_ratio" else "$H$"
+            lines.append(" & ".join([what, f"{level}\\,{unit}", fmt_int(row.n), tex_number(row.exponent, 2),
+                                     f"{tex_number(row.low, 2)} to {tex_number(row.high, 2)}",
+                                     f"{row.law:.2g}" if of == "density_ratio" else "1/3"]) + r" \\")
+        lines.append(r"\midrule")
+    return "\n".join(lines[:-1]) + "\n"
+
+
+def stopping_table(stopping: pd.DataFrame, kd: pd.DataFrame) -> str:
+    """Rows per gap: n, impact speed, mean t_stop, t_stop v0 / d, and the KD bed constant."""
+    lines = []
+    merged = stopping.merge(kd, on="gap_m", suffixes=("", "_kd"))
+    for row in merged.itertuples():
+        lines.append(" & ".join([f"{row.gap_m * MM_PER_M:g}", fmt_int(row.n), tex_number(row.impact_speed_mean_m_s, 2),
+                                 fmt_ms(row.stop_time_mean_s, 1),
+                                 f"{tex_number(row.stop_ratio_mean, 2)}\\,$\\pm$\\,{tex_number(row.stop_ratio_se, 2)}",
+                                 tex_number(row.ell_m_s2, 1), f"{tex_number(row.low, 1)}--{tex_number(row.high, 1)}"]) + r" \\")
+    return "\n".join(lines) + "\n"

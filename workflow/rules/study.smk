@@ -1,0 +1,241 @@
+# A study's own tree, results/studies/<name>/ (included by the Snakefile only when a study is
+# chosen, --config study=<name>): its dataset, the comparison of its levels, its figures and its
+# report, and its analyses (impact_scaling for a drop-height study). The drops come from
+# store.smk. Uses RESULTS, script_code() (common.smk), STUDY, STUDY_PLAN, study_files()
+# (store.smk) and REPORT_TEMPLATES (report.smk).
+from penetration.learning.impact_scaling import FLOOR_CLEARANCE_GRAINS
+from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, factor_label
+
+STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
+STUDY_BED_FOLDERS = sorted({p.bed_folder for p in STUDY_PLAN})
+
+
+rule study_dataset:
+    input:
+        trajectories=[f"{RESULTS}/{p.trajectory}" for p in STUDY_PLAN],
+        stops=study_files("stop.json"),
+        grains=[f"{RESULTS}/{folder}/grains.csv" for folder in STUDY_BED_FOLDERS],
+        beds=[f"{RESULTS}/{folder}/bed.json" for folder in STUDY_BED_FOLDERS],
+        code=script_code("study_dataset"),
+    output:
+        drops=f"{STUDY_DIR}/dataset/drops.csv",
+        features=f"{STUDY_DIR}/dataset/features.csv",
+        summary=f"{STUDY_DIR}/dataset/summary.json",
+    log:
+        f"{STUDY_DIR}/logs/study_dataset.log",
+    resources:
+        runtime=30,
+        mem_mb=4000,
+        cpus_per_task=1,
+    params:
+        plan=plan_table(STUDY_PLAN),
+        bed_folders=STUDY_BED_FOLDERS,
+        settings=identity.config_sections(STUDY.config, "features", "simulation", "drop"),
+        # The windows of the other origin start when the intruder falls past the study's own gap.
+        reference_gap_m=STUDY.config["drop"]["gap_m"],
+        factors=[{"label": f["label"], "key": f["key"]} for f in STUDY.spec["factors"]],
+    script:
+        "../scripts/study_dataset.py"
+
+
+STUDY_RESOURCES = dict(runtime=30, mem_mb=4000, cpus_per_task=1)
+STUDY_LOGS = f"{STUDY_DIR}/logs"
+STUDY_SETTINGS = identity.config_sections(
+    STUDY.config, "bed", "drop", "features", "simulation", "models", "beyond", "figures"
+)
+
+
+rule study_comparison:
+    input:
+        drops=rules.study_dataset.output.drops,
+        features=rules.study_dataset.output.features,
+        summary=rules.study_dataset.output.summary,
+        # The chaos floor of the campaign's replicate drops ("not available" without them).
+        noise_floor=f"{RESULTS}/beyond/noise_floor/noise_floor.json",
+        code=script_code("study_comparison"),
+    output:
+        levels=f"{STUDY_DIR}/comparison/levels.csv",
+        scores=f"{STUDY_DIR}/comparison/scores.csv",
+    log:
+        f"{STUDY_LOGS}/study_comparison.log",
+    resources:
+        **STUDY_RESOURCES,
+    params:
+        window_s=config["features"]["main_window_s"],
+        models=STUDY_SETTINGS.get("models"),
+        density_factor=DENSITY_FACTOR,
+        settings=STUDY_SETTINGS,
+    script:
+        "../scripts/study_comparison.py"
+
+
+rule study_impact_scaling:
+    input:
+        drops=rules.study_dataset.output.drops,
+        features=rules.study_dataset.output.features,
+        trajectories=rules.study_dataset.input.trajectories,
+        code=script_code("study_impact_scaling"),
+    output:
+        fit=f"{STUDY_DIR}/impact_scaling/fit.json",
+        exponents=f"{STUDY_DIR}/impact_scaling/exponents.csv",
+        stopping=f"{STUDY_DIR}/impact_scaling/stopping.csv",
+        kd=f"{STUDY_DIR}/impact_scaling/kd.csv",
+    log:
+        f"{STUDY_LOGS}/study_impact_scaling.log",
+    resources:
+        **STUDY_RESOURCES,
+    params:
+        settings=STUDY_SETTINGS,
+        gap_label=factor_label(STUDY, HEIGHT_FACTOR) if STUDY_HAS_SCALING else None,
+        # A drop whose lowest point came this many grain diameters near the bottom wall was stopped by it.
+        floor_clearance_grains=FLOOR_CLEARANCE_GRAINS,
+    script:
+        "../scripts/study_impact_scaling.py"
+
+
+# Axis titles of the levels figure: the factor's label and its config key.
+STUDY_FACTOR_TITLES = [
+    dict(label=f["label"], key=f["key"], title=f"{f['label']} ({f['key']})") for f in STUDY.spec["factors"]
+]
+
+
+rule study_figures:
+    input:
+        **(
+            dict(
+                drops=rules.study_dataset.output.drops,
+                fit=rules.study_impact_scaling.output.fit,
+                stopping=rules.study_impact_scaling.output.stopping,
+                kd=rules.study_impact_scaling.output.kd,
+                campaign_kd=f"{RESULTS}/beyond/kd/fit.json",
+            )
+            if STUDY_HAS_SCALING
+            else {}
+        ),
+        levels=rules.study_comparison.output.levels,
+        noise_floor=rules.study_comparison.input.noise_floor,
+        code=script_code("study_figures"),
+    output:
+        **(
+            dict(
+                scaling_pdf=f"{STUDY_DIR}/figures/scaling.pdf",
+                scaling_png=f"{STUDY_DIR}/figures/scaling.png",
+            )
+            if STUDY_HAS_SCALING
+            else {}
+        ),
+        levels_pdf=f"{STUDY_DIR}/figures/levels.pdf",
+        levels_png=f"{STUDY_DIR}/figures/levels.png",
+    log:
+        f"{STUDY_LOGS}/study_figures.log",
+    resources:
+        **STUDY_RESOURCES,
+    params:
+        settings=STUDY_SETTINGS,
+        factors=STUDY_FACTOR_TITLES,
+        # The height study's drops reach the bed at different times: its levels are compared
+        # over the same stretch of fall and impact (study_dataset.py).
+        origin="reference_gap" if STUDY_HAS_SCALING else "release",
+        gap_label=factor_label(STUDY, HEIGHT_FACTOR) if STUDY_HAS_SCALING else None,
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/study_figures.py"
+
+
+STUDY_REPORT_DIR = f"{STUDY_DIR}/report"
+STUDY_TEMPLATES = [
+    os.path.join(REPORT_TEMPLATES, "studies", name) for name in ("study.tex", "impact_scaling.tex")
+]
+
+
+rule tex_study:
+    input:
+        **(
+            dict(
+                fit=rules.study_impact_scaling.output.fit,
+                exponents=rules.study_impact_scaling.output.exponents,
+                stopping=rules.study_impact_scaling.output.stopping,
+                kd=rules.study_impact_scaling.output.kd,
+                campaign_kd=f"{RESULTS}/beyond/kd/fit.json",
+            )
+            if STUDY_HAS_SCALING
+            else {}
+        ),
+        drops=rules.study_dataset.output.drops,
+        summary=rules.study_dataset.output.summary,
+        levels=rules.study_comparison.output.levels,
+        scores=rules.study_comparison.output.scores,
+        code=script_code("tex_study"),
+    output:
+        **(
+            dict(
+                impact_numbers=f"{STUDY_REPORT_DIR}/generated/impact_numbers.tex",
+                table_exponents=f"{STUDY_REPORT_DIR}/generated/impact_table_exponents.tex",
+                table_stopping=f"{STUDY_REPORT_DIR}/generated/impact_table_stopping.tex",
+            )
+            if STUDY_HAS_SCALING
+            else {}
+        ),
+        numbers=f"{STUDY_REPORT_DIR}/generated/study_numbers.tex",
+        table_levels=f"{STUDY_REPORT_DIR}/generated/study_table_levels.tex",
+        table_scores=f"{STUDY_REPORT_DIR}/generated/study_table_scores.tex",
+    log:
+        f"{STUDY_LOGS}/tex_study.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
+    params:
+        name=STUDY.name,
+        spec=STUDY.spec,
+        window_s=config["features"]["main_window_s"],
+        origin=rules.study_figures.params.origin,
+    script:
+        "../scripts/tex_study.py"
+
+
+rule study_report:
+    input:
+        source=STUDY_TEMPLATES[0],
+        templates=STUDY_TEMPLATES[1:],
+        generated=list(rules.tex_study.output),
+        figures=[
+            rules.study_figures.output.levels_pdf,
+            *([rules.study_figures.output.scaling_pdf] if STUDY_HAS_SCALING else []),
+        ],
+    output:
+        pdf=f"{STUDY_REPORT_DIR}/report.pdf",
+    log:
+        f"{STUDY_LOGS}/study_report.log",
+    resources:
+        runtime=20,
+        mem_mb=2000,
+        cpus_per_task=1,
+    params:
+        build_dir=STUDY_REPORT_DIR,
+        templates=REPORT_TEMPLATES,
+    shell:
+        # As rule report (report.smk): latexmk in the build directory, the templates found in
+        # report/ through TEXINPUTS, the PDF in place only after success.
+        """
+        cp {input.source:q} {params.build_dir:q}/report.tex
+        TEXINPUTS=.:{params.templates:q}: latexmk -cd -g -pdf -interaction=nonstopmode -halt-on-error -outdir=build \
+            {params.build_dir:q}/report.tex >{log:q} 2>&1
+        cp {params.build_dir:q}/build/report.pdf {params.build_dir:q}/.report.pdf.partial
+        mv -f {params.build_dir:q}/.report.pdf.partial {output.pdf:q}
+        """
+
+
+# Everything of the study: its report, its figures and every output of every drop (so that a
+# drop missing one is rerun, alone, as in rule all).
+STUDY_TARGETS = dict(
+    study_report=rules.study_report.output.pdf,
+    figures=list(rules.study_figures.output),
+    drops=[f"{RESULTS}/{p.folder}/{name}" for p in STUDY_PLAN for name in (*DROP_FILES, RECORD_NAME)],
+)
+
+
+rule study:
+    # `make study NAME=<name>`; plain `snakemake --config study=<name>` runs it too (rule all).
+    input:
+        **STUDY_TARGETS,

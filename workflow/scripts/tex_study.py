@@ -1,0 +1,33 @@
+"""Snakemake adapter: the generated TeX of a study's report (penetration.publish.study_report)."""
+import pandas as pd
+
+from penetration.publish import study_report
+from penetration.runtime import atomic_path, logged, read_csv, read_json
+from penetration.vocabulary import read_drops
+
+
+def write(path, text):
+    with atomic_path(path) as out:
+        out.write_text(text)
+
+
+def main(snakemake):
+    with logged(snakemake.log[0]) as log:
+        i, p, o = snakemake.input, snakemake.params, snakemake.output
+        summary, scores = read_json(i.summary), read_csv(i.scores)
+        macros = study_report.study_macros(p.name, p.spec, summary, read_drops(i.drops), scores, p.window_s)
+        write(o.numbers, macros.render())
+        levels = read_csv(i.levels)
+        write(o.table_levels, study_report.levels_table(levels, summary, p.origin))
+        write(o.table_scores, study_report.scores_table(scores, summary))
+        if "impact_numbers" in o.keys():
+            fit, kd = read_json(i.fit), pd.read_csv(i.kd)
+            exponents, stopping = pd.read_csv(i.exponents), pd.read_csv(i.stopping)
+            write(o.impact_numbers, study_report.impact_macros(fit, exponents, stopping, kd, read_json(i.campaign_kd)).render())
+            write(o.table_exponents, study_report.exponents_table(exponents))
+            write(o.table_stopping, study_report.stopping_table(stopping, kd))
+        log.info("study %s: %d macros, %d flags", p.name, len(macros.values), len(macros.flags))
+
+
+if __name__ == "__main__":
+    main(snakemake)  # noqa: F821 - injected by Snakemake
