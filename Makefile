@@ -79,13 +79,16 @@ adopt: setup ## After a fresh clone: mark the shipped results/ as current (git d
 	if [ -f results/independent_beds/dataset/drops.csv ]; then \
 	  $(SNAKEMAKE) --configfile $(INDEPENDENT) --touch -j1 --quiet; fi
 	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
+	@# Then each shipped study (it reads the campaign's drops and noise floor).
+	for study in studies/*.yaml; do name=$$(basename $$study .yaml); \
+	  if [ -d results/studies/$$name ]; then $(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet --config study=$$name; fi; done
 
 records: config-file ## Record (sha256, size) finished drops and beds that have no integrity record, after checking their files
 	$(PYTHON) workflow/tools/records.py --configfile $(CONFIG)
 
-verify: config-file ## Rerun VERIFY_DROPS (2) shipped drops at random; check them against their integrity records
+verify: config-file ## Rerun VERIFY_DROPS (2) shipped drops (of the study NAME) at random; check them against their integrity records
 	$(PYTHON) workflow/tools/verify.py --configfile $(CONFIG) --drops $(or $(VERIFY_DROPS),2) \
-	    $(if $(VERIFY_SEED),--seed $(VERIFY_SEED)) --jobs $(JOBS)
+	    $(if $(VERIFY_SEED),--seed $(VERIFY_SEED)) $(if $(NAME),--study $(NAME)) --jobs $(JOBS)
 
 bench: config-file ## Benchmark this machine (shipped campaign, workflow overhead, post-processing, reduced run): ~8 min
 	$(PYTHON) workflow/tools/bench_campaign.py --configfile $(CONFIG) \

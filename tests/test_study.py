@@ -196,3 +196,15 @@ def test_a_study_file_elsewhere_is_found_by_its_path_and_named_by_its_stem(tmp_p
 def test_impact_scaling_needs_a_gap_factor(tmp_path):
     with pytest.raises(ConfigError, match="impact_scaling needs a factor drop.gap_m"):
         load_study(study_file(tmp_path, factors=[DENSITY], analyses=["impact_scaling"]))
+
+
+def test_the_documented_study_example_plans_as_the_docs_say(tmp_path):
+    text = (REPO / "docs" / "studies.md").read_text()
+    block = text.split("## A study in 12 lines", 1)[1].split("```yaml\n", 1)[1].split("```", 1)[0]
+    assert len(block.strip().splitlines()) <= 15
+    path = tmp_path / "friction_density.yaml"
+    path.write_text(block)
+    drops = planned(path)
+    assert len(drops) == 3 * 6 * 3
+    assert len({p.bed_folder for p in drops.values()}) == 3  # friction changes the settle: one bed each
+    assert "mu_0.3__rho_10.000__dx_-1um" in drops

@@ -168,3 +168,25 @@ def test_the_impact_macros_say_whether_the_law_lies_inside_the_intervals():
     assert rendered["ImpactCampaignEllDrops"] == "80"
     kd.loc[1, "low"] = 9.0
     assert study_report.impact_macros(fit, exponents, stopping, kd, None).flags["ImpactEllCommon"]
+
+
+MODELS = {"test_fraction": 0.25, "split_seed": 12345, "cv_folds": 3, "random_state": 1, "n_jobs": 1,
+          "ridge_alpha": [1e-3, 1.0], "random_forest": {"n_estimators": [20], "max_depth": [3], "min_samples_leaf": [1]}}
+
+
+def test_model_scores_split_by_the_papers_protocol_and_by_level():
+    rng = np.random.default_rng(0)
+    n = 16
+    table = pd.DataFrame({"drop_id": range(n), "density_kg_m3": rng.uniform(10, 45, n),
+                          "level_gap": [0.001] * 8 + [0.01] * 8, **{c: rng.normal(size=n) for c in FEATURE_COLUMNS}})
+    table[LABEL_COLUMN] = 0.01 + 0.002 * table["y_m"] - 0.001 * table["vy_m_s"]  # linear: Ridge is exact
+    scores = study_comparison.model_scores(table, ["gap"], MODELS, "release")
+    paper = scores[scores["protocol"] == "paper_split"]
+    assert sorted(paper["model"]) == ["random_forest", "ridge"] and set(paper["n_test"]) == {4}
+    assert paper.set_index("model").loc["ridge", "test_r2"] > 0.999
+    by_level = scores[scores["protocol"] != "paper_split"]
+    assert len(by_level) == 2 * 2 * 2  # levels x protocols x models
+    held_out = by_level[(by_level["protocol"] == "leave_level_out") & (by_level["level"] == 0.01)]
+    assert set(held_out["n_train"]) == {8} and set(held_out["n_test"]) == {8}
+    # Too few drops for two folds of two and two test drops: no rows rather than a broken score.
+    assert study_comparison.model_scores(table.head(5), ["gap"], MODELS, "release").empty

@@ -1,6 +1,9 @@
 """`snakemake --lint`, failing only on lints that are not known and explained.
 
-    .venv/bin/python workflow/tools/lint.py [--configfile config.yaml]
+    .venv/bin/python workflow/tools/lint.py [--configfile config.yaml] [--study height_density]
+
+The rules of a study's tree (study.smk) exist only with a study chosen: the workflow is linted
+with the shipped drop-height study, whose rules include every kind (the impact-scaling ones too).
 
 Snakemake's linter also reports advice that this workflow declines on purpose (no conda
 environments: Debian's LIGGGHTS and a pinned venv; see docs/development.md). Each such lint is
@@ -59,9 +62,10 @@ def unexplained(found: list[tuple[str, str]]) -> list[tuple[str, str]]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configfile", default=str(REPO / "config.yaml"))
+    parser.add_argument("--study", default="height_density")
     args = parser.parse_args(argv)
     result = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
-                             "--configfile", args.configfile, "--lint"],
+                             "--configfile", args.configfile, "--lint", "--config", f"study={args.study}"],
                             capture_output=True, text=True, cwd=REPO)
     found = lints(result.stdout + result.stderr)
     if not found and result.returncode != 0:

@@ -1,6 +1,8 @@
 """Rerun a few shipped drops at random and check they are bit-identical to their integrity records.
 
-    .venv/bin/python workflow/tools/verify.py [--drops 2] [--seed N] [--configfile config.yaml]
+    .venv/bin/python workflow/tools/verify.py [--drops 2] [--seed N] [--configfile config.yaml] [--study NAME]
+
+With --study, the drops are drawn from that study's (the campaign's own among them).
 
 Exit status 1 if any file differs. The seed is printed, so a check can be repeated.
 """
@@ -19,8 +21,22 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.operations import verify  # noqa: E402
-from penetration.config import load_config  # noqa: E402
+from penetration.config import ConfigError, load_config  # noqa: E402
 from penetration.runtime import RECORD_NAME, MalformedFileError  # noqa: E402
+from penetration.simulation.campaign import density_key  # noqa: E402
+from penetration.study import drop_config, load_study, plan, study_path  # noqa: E402
+
+
+def candidates(config: dict, results: Path, study: str | None) -> dict[str, dict]:
+    """Drop name -> where it is (folder, bed folder under results), the config it ran with and
+    its density: the campaign's drops, or those of the study."""
+    keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"].tolist()
+    if study is None:
+        return {k: {"folder": f"drops/rho_{k}", "bed": "bed", "config": config, "density": None} for k in keys}
+    loaded = load_study(study_path(study), config)
+    extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
+    return {p.drop.key: {"folder": p.folder, "bed": p.bed_folder, "config": drop_config(loaded, p.drop),
+                         "density": p.drop.density_kg_m3} for p in plan(loaded, config, keys + extra)}
 
 
 def main(argv=None) -> int:
@@ -29,28 +45,34 @@ def main(argv=None) -> int:
     parser.add_argument("--drops", type=int, default=2)
     parser.add_argument("--seed", type=int, default=None)
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--study", default=None, help="draw the drops from this study (name or study file)")
     args = parser.parse_args(argv)
     config = load_config(args.configfile)
     results = Path(config["results_dir"])
-    keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"].tolist()
-    shipped = [k for k in keys if (results / "drops" / f"rho_{k}" / RECORD_NAME).exists()]
+    try:
+        drops = candidates(config, results, args.study)
+    except ConfigError as error:
+        print(f"verify: {error}", file=sys.stderr)
+        return 2
+    shipped = [k for k, drop in drops.items() if (results / drop["folder"] / RECORD_NAME).exists()]
     if not shipped:
-        print(f"no recorded drops under {results}/drops: nothing to verify", file=sys.stderr)
+        print(f"no recorded drops of {args.study or 'the campaign'} under {results}: nothing to verify", file=sys.stderr)
         return 2
     seed = secrets.randbelow(2**31) if args.seed is None else args.seed
     chosen = verify.pick(shipped, args.drops, seed)
     print(f"verify: {len(chosen)} of {len(shipped)} shipped drops, seed {seed}: {', '.join(chosen)}", flush=True)
     try:
         for key in chosen:
-            verify.shipped_record(results / "drops" / f"rho_{key}")
+            verify.shipped_record(results / drops[key]["folder"])
     except MalformedFileError as error:
         print(f"verify: {error}", file=sys.stderr)
         return 1
     start = time.time()
     with tempfile.TemporaryDirectory(prefix="verify-") as work:
         def check(key):
-            rerun = verify.rerun_drop(config, results, key, Path(work))
-            return key, verify.compare_drop(results / "drops" / f"rho_{key}", rerun)
+            drop = drops[key]
+            rerun = verify.rerun_drop(drop["config"], results, key, Path(work), drop["bed"], drop["density"])
+            return key, verify.compare_drop(results / drop["folder"], rerun)
 
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
             outcome = list(pool.map(check, chosen))

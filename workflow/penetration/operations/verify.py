@@ -58,11 +58,14 @@ def compare_drop(shipped: Path, rerun: Path) -> list[dict]:
     return rows
 
 
-def rerun_drop(config: dict, results_dir: Path, key: str, workdir: Path) -> Path:
-    """Rerun the drop of density key `key` on the shipped bed into workdir/rho_<key>/."""
-    bed = Path(results_dir) / "bed"
+def rerun_drop(config: dict, results_dir: Path, key: str, workdir: Path, bed_folder: str = "bed",
+               density_kg_m3: float | None = None) -> Path:
+    """Rerun a drop on its shipped bed (results_dir/bed_folder) into workdir/rho_<key>/: the
+    campaign's drop of density key `key`, or a study's drop of key `key` and its density."""
+    bed = Path(results_dir) / bed_folder
     outputs = liggghts.drop_outputs(Path(workdir) / f"rho_{key}")
-    liggghts.drop(config, float(key), bed / "bed.restart", bed / "grains.csv", read_json(bed / "bed.json"),
+    density = float(key) if density_kg_m3 is None else density_kg_m3
+    liggghts.drop(config, density, bed / "bed.restart", bed / "grains.csv", read_json(bed / "bed.json"),
                   outputs, Path(workdir) / "logs" / f"rho_{key}.log")
     return outputs["stop"].parent
 
