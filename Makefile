@@ -12,7 +12,7 @@ APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended te
                 openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report study test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
+.PHONY: all help setup apt venv demo report study adopt-drops test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
 
 # One line instead of Snakemake's traceback when CONFIG names no readable file.
 config-file:
@@ -82,6 +82,10 @@ adopt: setup ## After a fresh clone: mark the shipped results/ as current (git d
 	@# Then each shipped study (it reads the campaign's drops and noise floor).
 	for study in studies/*.yaml; do name=$$(basename $$study .yaml); \
 	  if [ -d results/studies/$$name ]; then $(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet --config study=$$name; fi; done
+
+adopt-drops: config-file ## Link the drops the campaign SOURCE (a config) ran into the store for the study NAME, instead of running them
+	@test -n "$(NAME)" -a -n "$(SOURCE)" || { echo "make adopt-drops NAME=<study> SOURCE=<config of the campaign that ran them>" >&2; exit 2; }
+	$(PYTHON) workflow/tools/adopt_study.py --configfile $(CONFIG) --study $(NAME) --source $(SOURCE)
 
 records: config-file ## Record (sha256, size) finished drops and beds that have no integrity record, after checking their files
 	$(PYTHON) workflow/tools/records.py --configfile $(CONFIG)

@@ -66,6 +66,13 @@ class Study:
     config: dict  # config.yaml with the study's base, validated
 
 
+def _integer_keys() -> set[str]:
+    """The dotted config keys of integer type (bed.seed, bed.grain_count, drop.max_blocks, ...)."""
+    schema = load_schema()
+    return {f"{section}.{key}" for section, sub in schema["properties"].items()
+            for key, spec in sub.get("properties", {}).items() if spec.get("type") == "integer"}
+
+
 def level_text(value: float) -> str:
     """A level as it appears in keys: the shortest repr that reads back as the value (0.01, 27.125)."""
     text = repr(float(value))
@@ -123,6 +130,8 @@ def _check_spec(spec: dict, path: Path) -> None:
                               f"drop; a factor is a key of {', '.join(FACTOR_SECTIONS)} (others go in base)")
         if "log" in factor and min(factor["log"]["start"], factor["log"]["stop"]) <= 0:
             raise ConfigError(f"study file {path}: key 'factors.{i}.log': a log range needs start and stop > 0")
+        if factor["key"] in _integer_keys() and any(v != int(v) for v in factor_levels(factor)):
+            raise ConfigError(f"study file {path}: key 'factors.{i}': '{factor['key']}' takes whole numbers")
         levels = [level_text(v) for v in factor_levels(factor)]
         if len(set(levels)) != len(levels):
             raise ConfigError(f"study file {path}: key 'factors.{i}': factor '{factor['label']}' repeats a level")
@@ -208,8 +217,10 @@ def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool
             density = levels[factor["label"]] = float(density_key(value))  # simulated as its key says
             parts.append(f"{factor['label']}_{density_key(value)}")
         else:
-            levels[factor["label"]] = float(value)
-            merge_into(overrides, _nested(factor["key"], float(value)))
+            # An integer key (a seed, a count) gets an int: the config and the digest see 7, not 7.0.
+            value = int(value) if factor["key"] in _integer_keys() else float(value)
+            levels[factor["label"]] = value
+            merge_into(overrides, _nested(factor["key"], value))
             parts.append(f"{factor['label']}_{level_text(value)}")
     offset_m = offset_um * 1e-6
     if offset_um or replicated:
