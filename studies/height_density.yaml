@@ -2,8 +2,8 @@
 # The densities are the campaign's own drops nearest ten even steps over [10, 45] kg/m^3, so
 # the 1 mm row (the paper's gap) is the campaign's drops, reused, and 30 drops are new.
 description: >-
-  How the maximum penetration scales with drop height and intruder density, against
-  d ~ (rho_intr / rho_grain)^(1/2) D^(2/3) H^(1/3) (Uehara et al., PRL 90, 194301, 2003).
+  How the maximum penetration scales with drop height and intruder density, against the
+  depth law of Uehara et al. (PRL 90, 194301, 2003) and the stopping time of Ambroso et al.
 factors:
   - key: drop.gap_m          # release gap above y_sup: impact speeds ~0.14 to ~1.4 m/s
     label: gap

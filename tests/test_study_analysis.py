@@ -149,7 +149,7 @@ def test_level_statistics_give_means_standard_errors_and_z_against_the_chaos_flo
 
 
 def test_the_impact_macros_say_whether_the_law_lies_inside_the_intervals():
-    fit = {"n": 30, "reached_floor": 2, "floor_clearance_limit_m": 0.004, "confidence": 0.95, "r2": 0.9,
+    fit = {"n": 30, "reached_floor": 2, "above_surface": 0, "density_ratio_min": 0.33, "density_ratio_max": 1.5, "floor_clearance_limit_m": 0.004, "confidence": 0.95, "r2": 0.9,
            "prefactor_m": 0.05, "density_ratio_exponent": 0.9, "density_ratio_low": 0.8, "density_ratio_high": 1.0,
            "drop_distance_exponent": 0.3, "drop_distance_low": 0.25, "drop_distance_high": 0.4,
            "law_density_ratio_exponent": 0.5, "law_drop_distance_exponent": 1 / 3, "law_stop_ratio": 3.0}
@@ -162,6 +162,7 @@ def test_the_impact_macros_say_whether_the_law_lies_inside_the_intervals():
     m = study_report.impact_macros(fit, exponents, stopping, kd, {"ell_m_s2": 8.9, "n_train": 80})
     assert not m.flags["ImpactDensityLawInside"] and m.flags["ImpactDistanceLawInside"]
     assert m.flags["ImpactDensityExponentFalls"] and not m.flags["ImpactEllCommon"]
+    assert m.flags["ImpactStopRatioRises"] and m.values["ImpactDensityRatioMax"] == "1.50"
     assert m.values["ImpactDensityExponentMin"] == "0.80" and m.values["ImpactStopRatioMax"] == "3.5"
     rendered = report.parse_macros(m.render())
     assert rendered["ImpactReachedFloor"] == "2" and rendered["ImpactCampaignEll"] == "8.9"

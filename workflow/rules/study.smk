@@ -3,7 +3,7 @@
 # report, and its analyses (impact_scaling for a drop-height study). The drops come from
 # store.smk. Uses RESULTS, script_code() (common.smk), STUDY, STUDY_PLAN, study_files()
 # (store.smk) and REPORT_TEMPLATES (report.smk).
-from penetration.learning.impact_scaling import FLOOR_CLEARANCE_GRAINS
+from penetration.learning.impact_scaling import FLOOR_CLEARANCE_DIAMETERS
 from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, factor_label
 
 STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
@@ -87,8 +87,8 @@ rule study_impact_scaling:
     params:
         settings=STUDY_SETTINGS,
         gap_label=factor_label(STUDY, HEIGHT_FACTOR) if STUDY_HAS_SCALING else None,
-        # A drop whose lowest point came this many grain diameters near the bottom wall was stopped by it.
-        floor_clearance_grains=FLOOR_CLEARANCE_GRAINS,
+        # A drop whose lowest point came this many intruder diameters near the bottom wall felt it.
+        floor_clearance_diameters=FLOOR_CLEARANCE_DIAMETERS,
     script:
         "../scripts/study_impact_scaling.py"
 

@@ -17,12 +17,14 @@ def main(snakemake):
         gap_column = f"{LEVEL_PREFIX}{p.gap_label}"
         drops = read_drops(snakemake.input.drops)
         drops = drops[drops["included"]]
-        # A drop whose intruder reached the bottom wall was stopped by it, not by the bed.
-        floor_limit = p.floor_clearance_grains * float(config["bed"]["grain_diameter_mean_m"])
+        # A drop whose intruder came near the bottom wall felt it, not only the bed.
+        floor_limit = p.floor_clearance_diameters * 2 * radius
         free = drops[drops["floor_clearance_m"] >= floor_limit]
-        fit = impact_scaling.scaling_fit(free, grain_density, radius, **boot)
-        exponents = impact_scaling.group_exponents(free, gap_column, grain_density, radius, **boot)
-        stopping = impact_scaling.stopping_times(free, gap_column, radius)
+        # A lowest point that stayed above y_sup has no depth to take the log of.
+        below = free[free["penetration_depth_m"] + radius > 0]
+        fit = impact_scaling.scaling_fit(below, grain_density, radius, **boot)
+        exponents = impact_scaling.group_exponents(below, gap_column, grain_density, radius, **boot)
+        stopping = impact_scaling.stopping_times(below, gap_column, radius)
         window_s = float(config["features"]["main_window_s"])
         features = read_features(snakemake.input.features, window_s)
         features = features[features["window_origin"] == "reference_gap"].set_index("drop_id")
@@ -37,6 +39,9 @@ def main(snakemake):
             float(kcfg["profile_step_s"]), **boot)
         write_json(snakemake.output.fit, fit | {
             "drops": int(len(drops)), "reached_floor": int(len(drops) - len(free)),
+            "above_surface": int(len(free) - len(below)),
+            "density_ratio_min": float(below["density_kg_m3"].min() / grain_density),
+            "density_ratio_max": float(below["density_kg_m3"].max() / grain_density),
             "floor_clearance_limit_m": floor_limit, "grain_density_kg_m3": grain_density,
             "intruder_radius_m": radius, "law_stop_ratio": impact_scaling.AMBROSO_STOP_RATIO})
         for table, path in ((exponents, snakemake.output.exponents), (stopping, snakemake.output.stopping),

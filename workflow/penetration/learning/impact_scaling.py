@@ -27,9 +27,10 @@ from penetration.vocabulary import DENSITY_COLUMN, LABEL_COLUMN
 # The law's exponents of the density ratio and of the drop distance.
 UEHARA_EXPONENTS = {"density_ratio": 0.5, "drop_distance": 1.0 / 3.0}
 AMBROSO_STOP_RATIO = 3.0
-# A drop whose lowest point came within this many mean grain diameters of the bottom wall was
-# stopped by the wall, not by the bed: left out of every fit.
-FLOOR_CLEARANCE_GRAINS = 2.0
+# A drop whose lowest point came within this many intruder diameters of the bottom wall felt
+# the wall (the grains below it cannot flow away), not only the bed: left out of every fit. One
+# diameter is a conservative margin.
+FLOOR_CLEARANCE_DIAMETERS = 1.0
 EXPONENT_COLUMNS = ["group", "level", "exponent_of", "n", "exponent", "low", "high", "law"]
 STOP_COLUMNS = ["gap_m", "n", "stop_ratio_mean", "stop_ratio_se", "stop_time_mean_s", "impact_speed_mean_m_s"]
 KD_COLUMNS = ["gap_m", "n", "ell_m_s2", "low", "high", "trajectory_rmse_m"]

@@ -71,12 +71,14 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
 
 def scaling_figure(drops: pd.DataFrame, gap_column: str, fit: Mapping, stopping: pd.DataFrame,
                    bed_constants: pd.DataFrame, campaign_kd: Mapping | None) -> Figure:
-    """(a) d against H, (b) d against rho_intr / rho_grain, log axes, with the fitted law and
-    Uehara's exponents; (c) t_stop v0 / d per gap against Ambroso's 3; (d) the
+    """(a) d / (rho_intr / rho_grain)^a against H, (b) d / H^b against rho_intr / rho_grain, log
+    axes (a, b: the fitted exponents), with the fitted law and Uehara's exponents; (c) t_stop v0 / d per gap against Ambroso's 3; (d) the
     Katsuragi-Durian bed constant fitted per gap, with the campaign's (campaign_kd: its
     beyond/kd/fit.json) as a line. Drops stopped by the bottom wall are open."""
     paper.apply_style()
     radius, grain = fit["intruder_radius_m"], fit["grain_density_kg_m3"]
+    # Log axes: a drop whose lowest point stayed above the surface has no depth to show.
+    drops = drops[drops["penetration_depth_m"] + radius > 0]
     d, distance = depth_and_distance(drops, radius)
     ratio = drops[DENSITY_COLUMN].to_numpy(float) / grain
     free = drops["floor_clearance_m"].to_numpy(float) >= fit["floor_clearance_limit_m"]
@@ -87,21 +89,26 @@ def scaling_figure(drops: pd.DataFrame, gap_column: str, fit: Mapping, stopping:
     fig = paper.new_figure(paper.FULL_WIDTH_IN, 5.2)
     (a, b), (c, e) = fig.subplots(2, 2)
     a_fit, b_fit = fit["density_ratio_exponent"], fit["drop_distance_exponent"]
-    for ax, x, colour_of, fitted_exponent, law_exponent in (
-            (a, distance, lambda k: cmap(norm(drops[DENSITY_COLUMN].iloc[k])), b_fit, UEHARA_EXPONENTS["drop_distance"]),
-            (b, ratio, lambda k: gap_colours[gaps[k]], a_fit, UEHARA_EXPONENTS["density_ratio"])):
+    # Each panel divides out the other variable's fitted power, so the drops collapse onto the
+    # fitted line if the law holds; Uehara's slope through the same point for comparison.
+    for ax, x, y, colour_of, fitted_exponent, law_exponent in (
+            (a, distance, d / ratio**a_fit, lambda k: cmap(norm(drops[DENSITY_COLUMN].iloc[k])), b_fit,
+             UEHARA_EXPONENTS["drop_distance"]),
+            (b, ratio, d / distance**b_fit, lambda k: gap_colours[gaps[k]], a_fit,
+             UEHARA_EXPONENTS["density_ratio"])):
         for k in range(len(d)):
-            ax.scatter(x[k], d[k], s=16, facecolors=colour_of(k) if free[k] else "none", edgecolors=colour_of(k), lw=0.8)
+            ax.scatter(x[k], y[k], s=16, facecolors=colour_of(k) if free[k] else "none", edgecolors=colour_of(k), lw=0.8)
         grid = np.geomspace(x.min(), x.max(), 20)
-        # The fitted law through the geometric mean of the free drops, and the law's slope.
-        x0, y0 = np.exp(np.log(x[free]).mean()), np.exp(np.log(d[free]).mean())
+        x0, y0 = np.exp(np.log(x[free]).mean()), np.exp(np.log(y[free]).mean())
         ax.plot(grid, y0 * (grid / x0) ** fitted_exponent, "k-", lw=1, label=f"fit: slope {fitted_exponent:.2f}")
         ax.plot(grid, y0 * (grid / x0) ** law_exponent, "k--", lw=1, label=f"Uehara: slope {law_exponent:.2g}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        log_ticks(ax.yaxis, MM_PER_M)
         ax.legend(loc="upper left", fontsize=7)
-        ax.set_ylabel(r"$d = d_{\mathrm{pen}} + R$ (mm)")
+    log_ticks(a.yaxis, MM_PER_M)
+    a.set_ylabel(rf"$d\,/\,(\rho_{{\mathrm{{intr}}}}/\rho_{{\mathrm{{grain}}}})^{{{a_fit:.2f}}}$ (mm)")
+    b.set_ylabel(rf"$d\,/\,(H/1\,\mathrm{{m}})^{{{b_fit:.2f}}}$ (m)")
+    log_ticks(b.yaxis)
     a.set_xlabel(r"$H = h + d$ (mm)")
     log_ticks(a.xaxis, MM_PER_M)
     log_ticks(b.xaxis)

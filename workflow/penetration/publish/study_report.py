@@ -17,8 +17,8 @@ from penetration.vocabulary import (FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX,
                                     feature)
 
 ORIGIN_MACROS = {"release": "Release", "reference_gap": "ReferenceGap"}
-PROTOCOL_TEXT = {"paper_split": "paper's 80/20 split", "leave_level_out": "leave this level out",
-                 "train_on_level": "train on this level only"}
+PROTOCOL_TEXT = {"paper_split": "paper's split", "leave_level_out": "level left out",
+                 "train_on_level": "level only"}
 # Where the density law is fitted in the prose: a fitted exponent "agrees" with the law when the
 # law's value lies inside its interval.
 Z_CHAOS_LIMIT = 2.0
@@ -32,7 +32,7 @@ def level_text(value: float, key: str) -> str:
     """A level as the tables show it: gaps in mm, densities in kg/m^3, others as written."""
     if key.endswith("_m"):
         return f"{value * MM_PER_M:g}\\,mm"
-    return f"{value:g}"
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"  # a seed in full
 
 
 def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame, scores: pd.DataFrame,
@@ -113,6 +113,8 @@ def impact_macros(fit: Mapping, exponents: pd.DataFrame, stopping: pd.DataFrame,
     m = Macros()
     m.add("ImpactDrops", fmt_int(fit["n"]))
     m.add("ImpactReachedFloor", fmt_int(fit["reached_floor"]))
+    m.add("ImpactAboveSurface", fmt_int(fit["above_surface"]))
+    m.flag("ImpactAnyAboveSurface", fit["above_surface"] > 0)
     m.add("ImpactFloorLimitMm", f"{fit['floor_clearance_limit_m'] * MM_PER_M:g}")
     m.add("ImpactConfidencePercent", f"{fit['confidence'] * 100:g}")
     for part, macro in (("density_ratio", "Density"), ("drop_distance", "Distance")):
@@ -122,6 +124,8 @@ def impact_macros(fit: Mapping, exponents: pd.DataFrame, stopping: pd.DataFrame,
         m.add(f"Impact{macro}Law", f"{fit[f'law_{part}_exponent']:.2g}" if part == "density_ratio" else "1/3")
         m.flag(f"Impact{macro}LawInside", fit[f"{part}_low"] <= fit[f"law_{part}_exponent"] <= fit[f"{part}_high"])
     m.add("ImpactFitRsq", fmt_r2(fit["r2"]))
+    m.add("ImpactDensityRatioMin", tex_number(fit["density_ratio_min"], 2))
+    m.add("ImpactDensityRatioMax", tex_number(fit["density_ratio_max"], 2))
     m.add("ImpactPrefactorMm", tex_number(fit["prefactor_m"] * MM_PER_M, 2))
     per_gap = exponents[exponents["exponent_of"] == "density_ratio"]
     m.add("ImpactDensityExponentMin", tex_number(per_gap["exponent"].min(), 2))
@@ -133,6 +137,8 @@ def impact_macros(fit: Mapping, exponents: pd.DataFrame, stopping: pd.DataFrame,
     m.add("ImpactStopRatioMin", tex_number(stopping["stop_ratio_mean"].min(), 1))
     m.add("ImpactStopRatioMax", tex_number(stopping["stop_ratio_mean"].max(), 1))
     m.add("ImpactStopLaw", f"{fit['law_stop_ratio']:g}")
+    by_speed = stopping.sort_values("impact_speed_mean_m_s")["stop_ratio_mean"].to_numpy()
+    m.flag("ImpactStopRatioRises", bool(len(by_speed) > 1 and np.all(np.diff(by_speed) > 0)))
     m.add("ImpactEllMin", tex_number(kd["ell_m_s2"].min(), 1))
     m.add("ImpactEllMax", tex_number(kd["ell_m_s2"].max(), 1))
     # Height-independent: one value lies inside every gap's interval.
