@@ -21,7 +21,7 @@ from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
 from penetration.config import check_consistency, normalise_execution_keys
 from penetration.simulation import identity
-from penetration.simulation.identity import SIMULATION_SECTIONS, canonical
+from penetration.simulation.identity import canonical
 from penetration.config import validate as validate_config
 
 # A closed terminal sends SIGHUP, which would end Snakemake at once and leave its lock behind:
