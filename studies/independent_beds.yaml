@@ -46,3 +46,6 @@ design:
     - {seed: 15513863, rho: 25.411}
     - {seed: 15514863, rho: 27.822}
     - {seed: 15515863, rho: 12.141}
+# Each drop's twin: the same density on the campaign's shared bed (the campaign's own drop).
+twins:
+  factors: [seed]

@@ -2,6 +2,7 @@
 replicates, and drop keys that are readable and stay the same when a study grows."""
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -229,7 +230,33 @@ def test_the_independent_beds_study_reproduces_the_shipped_independent_bed_datas
     # store (operations/adoption.py), give the rows that campaign's dataset holds.
     shipped = pd.read_csv(REPO / "results" / "independent_beds" / "dataset" / "drops.csv", dtype=str)
     study = pd.read_csv(REPO / "results" / "studies" / "independent_beds" / "dataset" / "drops.csv", dtype=str)
+    twins = study[study["twin_only"] == "True"]
+    study = study[study["twin_only"] == "False"].reset_index(drop=True)
     assert len(study) == 30 and study["bed_folder"].nunique() == 30
+    # Their twins: the same densities on the campaign's bed, the campaign's own drops.
+    assert sorted(twins["density_key"]) == sorted(study["density_key"]) and set(twins["bed_folder"]) == {"bed"}
     columns = [c for c in shipped.columns if c not in ("drop_id", "bed_id")]
     pd.testing.assert_frame_equal(study[columns], shipped[columns])
     assert set(study["drop_folder"].str.slice(0, 12)) == {"store/drops/"}
+
+
+def test_the_independent_beds_twins_reproduce_the_shipped_shared_bed_comparison():
+    # Drop minus twin is the independent-bed drop minus its shared-bed drop (bed_comparison.py).
+    shipped = json.loads((REPO / "results" / "beyond" / "independent_beds" / "summary.json").read_text())
+    twins = pd.read_csv(REPO / "results" / "studies" / "independent_beds" / "comparison" / "twins.csv")
+    label = twins[(twins["window_origin"] == "release") & (twins["quantity"] == "penetration_depth_m")].iloc[0]
+    assert label["n"] == shipped["n_pairs"] == 30
+    assert math.isclose(label["mean"], shipped["difference_mean_m"], rel_tol=1e-12)
+    assert math.isclose(label["sd"], shipped["difference_sd_m"], rel_tol=1e-12)
+    assert math.isclose(label["se"], shipped["difference_mean_se_m"], rel_tol=1e-12)
+
+
+def test_a_twin_factor_must_be_a_factor_and_not_the_density(tmp_path):
+    factors = [{"key": "bed.seed", "label": "seed", "values": [20011]}, DENSITY]
+    with pytest.raises(ConfigError, match=r"key 'twins.factors.0': 'sed' is not a factor label"):
+        load_study(study_file(tmp_path, factors=factors, twins={"factors": ["sed"]}))
+    with pytest.raises(ConfigError, match="a twin has its drop's density"):
+        load_study(study_file(tmp_path, factors=factors, twins={"factors": ["rho"]}))
+    twinned = planned(study_file(tmp_path, factors=factors, twins={"factors": ["seed"]}))
+    assert twinned["seed_20011__rho_20.000"].twin_key == f"seed_{CAMPAIGN['bed']['seed']}__rho_20.000"
+    assert twinned[f"seed_{CAMPAIGN['bed']['seed']}__rho_20.000"].twin_only

@@ -191,3 +191,28 @@ def test_model_scores_split_by_the_papers_protocol_and_by_level():
     assert set(held_out["n_train"]) == {8} and set(held_out["n_test"]) == {8}
     # Too few drops for two folds of two and two test drops: no rows rather than a broken score.
     assert study_comparison.model_scores(table.head(5), ["gap"], MODELS, "release").empty
+
+
+def test_paired_differences_give_the_mean_shift_of_twins_with_a_bootstrap_interval():
+    n = 12
+    shift = {LABEL_COLUMN: -0.002, **{c: 0.0 for c in FEATURE_COLUMNS}}
+    rows, features = [], []
+    rng = np.random.default_rng(3)
+    for i in range(n):
+        noise = rng.normal(0, 1e-4)
+        for j, (kind, twin_key) in enumerate((("drop", f"twin_{i}"), ("twin", ""))):
+            drop_id = 2 * i + j
+            rows.append({"drop_id": drop_id, "density_kg_m3": 20.0, "included": True,
+                         "study_key": f"{kind}_{i}", "twin_key": twin_key, "twin_only": kind == "twin",
+                         LABEL_COLUMN: 0.03 + (shift[LABEL_COLUMN] + noise if kind == "drop" else 0.0)})
+            features.append({"drop_id": drop_id, "window_origin": "release", "window_s": 0.05,
+                             **{c: float(i) for c in FEATURE_COLUMNS}})
+    twins = study_comparison.paired_differences(pd.DataFrame(rows), pd.DataFrame(features), 0.05, "release",
+                                                {LABEL_COLUMN: 0.001}, resamples=500, seed=1, confidence=0.95)
+    label = twins.set_index("quantity").loc[LABEL_COLUMN]
+    assert label["n"] == n and abs(label["mean"] + 0.002) < 1e-4 and label["low"] < label["mean"] < label["high"]
+    assert label["high"] < 0 and math.isclose(label["chaos_sd"], math.sqrt(2) * 0.001)
+    assert math.isclose(label["z_chaos"], label["mean"] / (math.sqrt(2) * 0.001 / math.sqrt(n)))
+    assert twins.set_index("quantity").loc["y_m", "mean"] == 0
+    no_twins = pd.DataFrame(rows).assign(twin_key="")
+    assert study_comparison.paired_differences(no_twins, pd.DataFrame(features), 0.05, "release", {}, 10, 1, 0.95).empty

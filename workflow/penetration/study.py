@@ -21,7 +21,7 @@ from __future__ import annotations
 import copy
 import itertools
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import jsonschema
@@ -135,6 +135,12 @@ def _check_spec(spec: dict, path: Path) -> None:
         levels = [level_text(v) for v in factor_levels(factor)]
         if len(set(levels)) != len(levels):
             raise ConfigError(f"study file {path}: key 'factors.{i}': factor '{factor['label']}' repeats a level")
+    for j, label in enumerate(spec.get("twins", {}).get("factors", [])):
+        if label not in labels:
+            raise ConfigError(f"study file {path}: key 'twins.factors.{j}': '{label}' is not a factor label ({', '.join(labels)})")
+        if next(f["key"] for f in spec["factors"] if f["label"] == label) == DENSITY_FACTOR:
+            raise ConfigError(f"study file {path}: key 'twins.factors.{j}': a twin has its drop's density; "
+                              f"'{label}' is the density factor")
     if "impact_scaling" in spec.get("analyses", []) and HEIGHT_FACTOR not in [f["key"] for f in spec["factors"]]:
         raise ConfigError(f"study file {path}: key 'analyses': impact_scaling needs a factor {HEIGHT_FACTOR}")
     design = spec.get("design", {"kind": "full_factorial"})
@@ -188,24 +194,48 @@ def _merged(config: dict, overrides: dict) -> dict:
     return merged
 
 
-def study_drops(study: Study) -> list[StudyDrop]:
-    """Every drop of the study, in design order, then replicate order."""
-    spec, config = study.spec, study.config
+def _combinations(spec: dict) -> list[tuple]:
     factors = spec["factors"]
     if spec["design"]["kind"] == "table":
-        combinations = [tuple(float(row[f["label"]]) for f in factors) for row in spec["design"]["rows"]]
-    else:
-        combinations = list(itertools.product(*(factor_levels(f) for f in factors)))
+        return [tuple(float(row[f["label"]]) for f in factors) for row in spec["design"]["rows"]]
+    return list(itertools.product(*(factor_levels(f) for f in factors)))
+
+
+def _config_value(config: dict, dotted: str):
+    section, _, key = dotted.partition(".")
+    return config[section][key]
+
+
+def study_drops(study: Study) -> list[StudyDrop]:
+    """Every drop of the study, in design order, then replicate order."""
+    return [drop for drop, _ in _drops_and_twins(study)]
+
+
+def study_twins(study: Study) -> dict[str, StudyDrop]:
+    """Drop key -> its twin: the same drop with the factors of `twins.factors` at the study's
+    base config value (e.g. the same density on the campaign's bed for a bed.seed factor).
+    Empty for a study without twins."""
+    return {drop.key: twin for drop, twin in _drops_and_twins(study) if twin is not None}
+
+
+def _drops_and_twins(study: Study) -> list[tuple[StudyDrop, StudyDrop | None]]:
+    spec, config = study.spec, study.config
+    factors = spec["factors"]
+    twinned = set(spec.get("twins", {}).get("factors", []))
     offsets_um = spec["replicates"]["release_x_offsets_um"]
-    drops = []
-    for values in combinations:
+    pairs = []
+    for values in _combinations(spec):
+        base = tuple(_config_value(config, f["key"]) if f["label"] in twinned else v for f, v in zip(factors, values))
         for offset_um in offsets_um:
-            drops.append(_drop(factors, values, float(offset_um), len(offsets_um) > 1, config))
+            drop = _drop(factors, values, float(offset_um), len(offsets_um) > 1, config)
+            twin = _drop(factors, base, float(offset_um), len(offsets_um) > 1, config) if twinned else None
+            pairs.append((drop, twin))
+    drops = [drop for drop, _ in pairs]
     keys = [drop.key for drop in drops]
     repeated = sorted({key for key in keys if keys.count(key) > 1})
     if repeated:
         raise ConfigError(f"study file {study.path}: drops {repeated} appear twice")
-    return drops
+    return pairs
 
 
 def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool, config: dict) -> StudyDrop:
@@ -260,6 +290,8 @@ class PlannedDrop:
     bed_folder: str  # the campaign's bed ("bed") or store/beds/<digest>
     settings: dict  # what the drop reads from the config (identity.drop_settings)
     bed_settings: dict  # what its bed's settle reads (identity.settle_settings)
+    twin_key: str = ""  # the key of this drop's twin (study twins), if the study has twins
+    twin_only: bool = False  # a twin the study needs only as the pair of one of its drops
 
     @property
     def in_campaign(self) -> bool:
@@ -292,8 +324,8 @@ def plan(study: Study, campaign_config: dict, campaign_density_keys) -> list[Pla
     campaign_drop = identity.drop_settings(campaign_config)
     campaign_bed = identity.settle_settings(campaign_config)
     campaign_keys = set(campaign_density_keys)
-    planned = []
-    for drop in study_drops(study):
+
+    def place(drop: StudyDrop) -> PlannedDrop:
         config = drop_config(study, drop)
         settings, bed_settings = identity.drop_settings(config), identity.settle_settings(config)
         key = density_key(drop.density_kg_m3)
@@ -304,7 +336,15 @@ def plan(study: Study, campaign_config: dict, campaign_density_keys) -> list[Pla
         else:
             # The bed's settings are part of the drop's (bed, material, simulation sections).
             folder = f"{STORE_DROPS}/rho_{key}__{identity.digest({'drop': settings, 'density_key': key})}"
-        planned.append(PlannedDrop(drop, key, folder, bed_folder, settings, bed_settings))
+        return PlannedDrop(drop, key, folder, bed_folder, settings, bed_settings)
+
+    twins = study_twins(study)
+    planned = [replace(place(drop), twin_key=twins[drop.key].key if drop.key in twins else "")
+               for drop in study_drops(study)]
+    own = {p.drop.key for p in planned}
+    for twin in {t.key: t for t in twins.values()}.values():
+        if twin.key not in own:
+            planned.append(replace(place(twin), twin_only=True))
     return planned
 
 
@@ -314,5 +354,6 @@ def plan_table(planned: list[PlannedDrop]) -> list[dict]:
     for index, p in enumerate(planned):
         rows.append({"drop_id": index, "study_key": p.drop.key, **{f"level_{label}": value for label, value in p.drop.levels.items()},
                      "density_key": p.density_key, "release_x_offset_m": p.drop.release_x_offset_m,
-                     "drop_folder": p.folder, "bed_folder": p.bed_folder, "in_campaign": p.in_campaign})
+                     "drop_folder": p.folder, "bed_folder": p.bed_folder, "in_campaign": p.in_campaign,
+                     "twin_key": p.twin_key, "twin_only": p.twin_only})
     return rows

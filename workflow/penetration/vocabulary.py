@@ -80,6 +80,8 @@ STUDY_DROP_COLUMNS = (
     Column("drop_folder", "", "the drop's folder under results_dir (the campaign's, or the shared store)"),
     Column("bed_folder", "", "the folder of its bed under results_dir"),
     Column("in_campaign", "", "whether the drop is one of the campaign's own drops"),
+    Column("twin_key", "", "the study key of this drop's twin (studies with twins; empty otherwise)"),
+    Column("twin_only", "", "whether the drop is in the study only as the twin of another"),
 )
 LEVEL_PREFIX = "level_"
 # Where a study's feature windows start (features.csv column window_origin). At the paper's gap

@@ -56,6 +56,7 @@ rule study_comparison:
     output:
         levels=f"{STUDY_DIR}/comparison/levels.csv",
         scores=f"{STUDY_DIR}/comparison/scores.csv",
+        twins=f"{STUDY_DIR}/comparison/twins.csv",
     log:
         f"{STUDY_LOGS}/study_comparison.log",
     resources:
@@ -94,8 +95,11 @@ rule study_impact_scaling:
 
 
 # Axis titles of the levels figure: the factor's label and its config key.
+# A twinned factor (a bed seed) names the pairs; its levels are not compared.
 STUDY_FACTOR_TITLES = [
-    dict(label=f["label"], key=f["key"], title=f"{f['label']} ({f['key']})") for f in STUDY.spec["factors"]
+    dict(label=f["label"], key=f["key"], title=f"{f['label']} ({f['key']})")
+    for f in STUDY.spec["factors"]
+    if f["label"] not in STUDY.spec.get("twins", {}).get("factors", [])
 ]
 
 
@@ -165,6 +169,7 @@ rule tex_study:
         summary=rules.study_dataset.output.summary,
         levels=rules.study_comparison.output.levels,
         scores=rules.study_comparison.output.scores,
+        twins=rules.study_comparison.output.twins,
         code=script_code("tex_study"),
     output:
         **(
@@ -179,6 +184,7 @@ rule tex_study:
         numbers=f"{STUDY_REPORT_DIR}/generated/study_numbers.tex",
         table_levels=f"{STUDY_REPORT_DIR}/generated/study_table_levels.tex",
         table_scores=f"{STUDY_REPORT_DIR}/generated/study_table_scores.tex",
+        table_twins=f"{STUDY_REPORT_DIR}/generated/study_table_twins.tex",
     log:
         f"{STUDY_LOGS}/tex_study.log",
     resources:
@@ -189,6 +195,8 @@ rule tex_study:
         name=STUDY.name,
         spec=STUDY.spec,
         window_s=config["features"]["main_window_s"],
+        features=STUDY_SETTINGS["features"],
+        confidence=STUDY_SETTINGS["beyond"]["uncertainty"]["confidence"],
         origin=rules.study_figures.params.origin,
     script:
         "../scripts/tex_study.py"

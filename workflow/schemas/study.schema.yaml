@@ -79,6 +79,21 @@ properties:
         minItems: 1
         description: "kind table: one mapping of factor label to value per drop"
         items: {type: object, additionalProperties: {type: number}}
+  twins:
+    type: object
+    additionalProperties: false
+    required: [factors]
+    description: >-
+      pair every drop with its twin: the same drop with these factors at the base config's value
+      (a bed.seed factor: the same density on the campaign's bed); the comparison then gives the
+      paired differences with a bootstrap interval
+    properties:
+      factors:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
+        description: labels of the factors the twin takes from the base config (never the density)
   analyses:
     type: array
     uniqueItems: true

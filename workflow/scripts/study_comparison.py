@@ -13,16 +13,21 @@ def main(snakemake):
         floor = study_comparison.chaos_floor(read_json(snakemake.input.noise_floor))
         labels = [f["label"] for f in summary["factors"]]
         level_factors = [f["label"] for f in summary["factors"] if f["key"] != snakemake.params.density_factor]
-        levels, scores = [], []
+        levels, scores, twins = [], [], []
+        uncertainty = snakemake.params.settings["beyond"]["uncertainty"]
         for origin in WINDOW_ORIGINS:
             if not (features["window_origin"] == origin).any():
                 continue
             table = study_comparison.study_table(drops, features, snakemake.params.window_s, origin)
             levels.append(study_comparison.level_statistics(table, labels, floor, origin))
             scores.append(study_comparison.model_scores(table, level_factors, snakemake.params.models, origin))
+            twins.append(study_comparison.paired_differences(
+                drops, features, snakemake.params.window_s, origin, floor, int(uncertainty["bootstrap_resamples"]),
+                int(uncertainty["seed"]), float(uncertainty["confidence"])))
             log.info("%s windows: %d drops, %d score rows", origin, len(table), len(scores[-1]))
         models.write_csv(snakemake.output.levels, pd.concat(levels, ignore_index=True))
         models.write_csv(snakemake.output.scores, pd.concat(scores, ignore_index=True))
+        models.write_csv(snakemake.output.twins, pd.concat(twins, ignore_index=True))
 
 
 if __name__ == "__main__":

@@ -15,10 +15,16 @@ def main(snakemake):
     with logged(snakemake.log[0]) as log:
         i, p, o = snakemake.input, snakemake.params, snakemake.output
         summary, scores = read_json(i.summary), read_csv(i.scores)
-        macros = study_report.study_macros(p.name, p.spec, summary, read_drops(i.drops), scores, p.window_s)
+        macros = study_report.study_macros(p.name, p.spec, summary, read_drops(i.drops), scores, p.window_s, p.confidence)
+        twins = read_csv(i.twins)
+        study_report.twin_macros(macros, twins, p.origin)
         write(o.numbers, macros.render())
+        features = p.features
+        write(o.table_twins, study_report.twins_table(twins, p.origin, p.window_s, features["early_subwindow_fraction"],
+                                                      features["late_subwindow_fraction"]))
         levels = read_csv(i.levels)
-        write(o.table_levels, study_report.levels_table(levels, summary, p.origin))
+        write(o.table_levels, study_report.levels_table(levels, summary, p.origin,
+                                                                 p.spec.get("twins", {}).get("factors", [])))
         write(o.table_scores, study_report.scores_table(scores, summary))
         if "impact_numbers" in o.keys():
             fit, kd = read_json(i.fit), pd.read_csv(i.kd)

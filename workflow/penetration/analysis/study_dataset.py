@@ -85,6 +85,8 @@ def build(plan_rows: list[dict], trajectories: dict[str, pd.DataFrame], stops: d
             "drop_folder": folder,
             "bed_folder": bed_folder,
             "in_campaign": row["in_campaign"],
+            "twin_key": row.get("twin_key", ""),
+            "twin_only": bool(row.get("twin_only", False)),
         } | {column: row[column] for column in level_columns})
         for origin in WINDOW_ORIGINS:
             if origin == "release":

@@ -10,6 +10,10 @@
   trained on the drops of every other level and tested on one (leave one level out), and
   trained on one level and tested on all others (transfer from one level). Both for each window
   origin (study_dataset.py).
+- `paired_differences`: for a study with twins, each drop minus its twin (the same drop with the
+  twinned factors at the base config's value), per quantity: mean, standard error, a percentile
+  bootstrap interval over the pairs, the spread, and the mean against the chaos floor (a
+  difference of two chaotic drops scatters by sqrt(2) chaos sd).
 
 A study's figure (publish/study_figures.py) and its report section read these two tables.
 """
@@ -26,6 +30,7 @@ from penetration.vocabulary import FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, 
 
 QUANTITIES = (LABEL_COLUMN, *FEATURE_COLUMNS)
 LEVEL_COLUMNS = ["window_origin", "factor", "level", "quantity", "n", "mean", "se", "sd", "difference", "z_chaos"]
+TWIN_COLUMNS = ["window_origin", "quantity", "n", "mean", "se", "low", "high", "sd", "chaos_sd", "z_chaos"]
 SCORE_COLUMNS = ["window_origin", "protocol", "factor", "level", "model", "n_train", "n_test", "cv_r2_mean",
                  "test_r2", "test_mae_m", "test_rmse_m"]
 # At least this many training drops for a grid search with the config's CV folds.
@@ -54,7 +59,9 @@ def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, or
         raise ValueError(f"unknown window origin {origin!r}; expected one of {sorted(WINDOW_ORIGINS)}")
     rows = features[features["window_origin"] == origin]
     levels = [f"{LEVEL_PREFIX}{label}" for label in factor_labels(drops)]
-    usable = drops[drops["drop_id"].isin(rows["drop_id"])]
+    # A drop in the study only as another's twin is no level's drop.
+    own = drops[~drops["twin_only"].astype(bool)] if "twin_only" in drops else drops
+    usable = own[own["drop_id"].isin(rows["drop_id"])]
     table = window_table(usable, rows, window_s)
     return table.merge(drops[["drop_id", *levels]], on="drop_id", validate="one_to_one")
 
@@ -124,3 +131,30 @@ def model_scores(table: pd.DataFrame, factors: Sequence[str], models_config: Map
                     rows.append({"window_origin": origin, "protocol": protocol, "factor": factor,
                                  "level": float(level), **row})
     return pd.DataFrame(rows, columns=SCORE_COLUMNS)
+
+
+def paired_differences(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, origin: str,
+                       floor: Mapping[str, float], resamples: int, seed: int, confidence: float) -> pd.DataFrame:
+    """Rows of TWIN_COLUMNS, one per quantity: drop minus twin over the pairs whose drops are
+    both included; empty for a study without twins."""
+    if "twin_key" not in drops or not drops["twin_key"].fillna("").astype(str).str.len().any():
+        return pd.DataFrame(columns=TWIN_COLUMNS)
+    rows = features[features["window_origin"] == origin]
+    table = window_table(drops, rows, window_s).merge(drops[["drop_id", "study_key", "twin_key"]], on="drop_id")
+    by_key = table.set_index("study_key")
+    pairs = table[table["twin_key"].fillna("").astype(str).isin(by_key.index)]
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, len(pairs), (resamples, len(pairs)))
+    tail = 100 * (1 - confidence) / 2
+    out = []
+    for quantity in QUANTITIES:
+        difference = pairs[quantity].to_numpy(float) - by_key.loc[pairs["twin_key"], quantity].to_numpy(float)
+        n = len(difference)
+        sd = float(np.std(difference, ddof=1)) if n > 1 else math.nan
+        means = difference[picks].mean(axis=1)
+        chaos = math.sqrt(2) * floor[quantity] if quantity in floor else math.nan
+        out.append({"window_origin": origin, "quantity": quantity, "n": n, "mean": float(difference.mean()),
+                    "se": sd / math.sqrt(n) if n > 1 else math.nan, "low": float(np.percentile(means, tail)),
+                    "high": float(np.percentile(means, 100 - tail)), "sd": sd, "chaos_sd": chaos,
+                    "z_chaos": float(difference.mean()) / (chaos / math.sqrt(n)) if chaos == chaos else math.nan})
+    return pd.DataFrame(out, columns=TWIN_COLUMNS)

@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 
 from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
-from penetration.vocabulary import (FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, WINDOW_ORIGINS,
-                                    feature)
+from penetration.vocabulary import (LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, WINDOW_ORIGINS,
+                                    feature_quantities)
 
 ORIGIN_MACROS = {"release": "Release", "reference_gap": "ReferenceGap"}
 PROTOCOL_TEXT = {"paper_split": "paper's split", "leave_level_out": "level left out",
@@ -36,14 +36,17 @@ def level_text(value: float, key: str) -> str:
 
 
 def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame, scores: pd.DataFrame,
-                 window_s: float) -> Macros:
+                 window_s: float, confidence: float) -> Macros:
+    """confidence: of the bootstrap intervals (config beyond.uncertainty.confidence)."""
     m = Macros()
     m.add("StudyName", tex_escape(name))
     m.add("StudyDescription", tex_escape(spec["description"]))
-    m.add("StudyDrops", fmt_int(summary["drops"]))
+    own = drops[~drops["twin_only"]] if "twin_only" in drops else drops
+    m.add("StudyDrops", fmt_int(len(own)))
+    m.add("StudyTwinOnlyDrops", fmt_int(len(drops) - len(own)))
     m.add("StudyCampaignDrops", fmt_int(summary["in_campaign"]))
     m.add("StudyNewDrops", fmt_int(summary["drops"] - summary["in_campaign"]))
-    m.add("StudyIncludedDrops", fmt_int(int(drops["included"].sum())))
+    m.add("StudyIncludedDrops", fmt_int(int(own["included"].sum())))
     m.add("StudyWindowMs", f"{window_s * 1e3:g}")
     m.add("StudyReferenceGapMm", f"{summary['reference_gap_m'] * MM_PER_M:g}")
     factors = [f"{tex_escape(f['label'])} (\\texttt{{{tex_escape(f['key'])}}}, "
@@ -63,15 +66,44 @@ def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame
                 for end, value in (("Min", split.min() if len(split) else None), ("Max", split.max() if len(split) else None)):
                     m.add(f"Study{model_macro}{protocol_macro}Rsq{macro}{end}", fmt_r2(value))
     m.flag("StudyHasScores", not scores.empty)
+    m.add("StudyConfidencePercent", f"{confidence * 100:g}")
     m.flag("StudyHasLevelSplits", bool((scores["protocol"] != "paper_split").any()))
     m.flag("StudyHasImpactScaling", "impact_scaling" in spec.get("analyses", []))
     return m
 
 
-def levels_table(levels: pd.DataFrame, summary: Mapping, origin: str) -> str:
+def twin_macros(m: Macros, twins: pd.DataFrame, origin: str) -> None:
+    """The paired difference of the label (drop minus twin), for the prose; flag StudyHasTwins."""
+    rows = twins[twins["window_origin"] == origin].set_index("quantity") if not twins.empty else twins
+    m.flag("StudyHasTwins", not twins.empty)
+    label = rows.loc[LABEL_COLUMN] if not twins.empty else None
+    values = {"TwinPairs": fmt_int(label["n"]) if label is not None else "n/a"}
+    for name, column in (("Mean", "mean"), ("Low", "low"), ("High", "high"), ("Sd", "sd"), ("ChaosSd", "chaos_sd")):
+        values[f"TwinLabel{name}Mm"] = fmt_mm(label[column]) if label is not None else "n/a"
+    values["TwinLabelZ"] = tex_number(label["z_chaos"], 1) if label is not None else "n/a"
+    for name, value in values.items():
+        m.add(f"Study{name}", value)
+    m.flag("StudyTwinShiftClear", bool(label is not None and (label["low"] > 0 or label["high"] < 0)))
+
+
+def twins_table(twins: pd.DataFrame, origin: str, window_s: float, early_fraction, late_fraction) -> str:
+    """Rows per quantity: drop minus twin, mean with its bootstrap interval, sd, chaos sd of a
+    difference, z; in each quantity's display unit."""
+    quantities = {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction)}
+    lines = []
+    for row in twins[twins["window_origin"] == origin].itertuples():
+        q = quantities[row.quantity]
+        scaled = [value * q.scale for value in (row.mean, row.low, row.high, row.sd, row.chaos_sd)]
+        lines.append(" & ".join([f"${q.symbol}$ ({q.unit})", fmt_int(row.n), tex_number(scaled[0], 3),
+                                 f"{tex_number(scaled[1], 3)} to {tex_number(scaled[2], 3)}", tex_number(scaled[3], 3),
+                                 tex_number(scaled[4], 3), tex_number(row.z_chaos, 1)]) + r" \\")
+    return "\n".join(lines) + "\n"
+
+
+def levels_table(levels: pd.DataFrame, summary: Mapping, origin: str, skip=()) -> str:
     """Rows: factor, level, n, d_pen mean +- SE and sd (mm), its z against the chaos floor,
-    y and vy at T (mean +- SE)."""
-    keys = {f["label"]: f["key"] for f in summary["factors"]}
+    y and vy at T (mean +- SE); `skip`: factor labels left out (the twinned ones)."""
+    keys = {f["label"]: f["key"] for f in summary["factors"] if f["label"] not in skip}
     rows = levels[levels["window_origin"] == origin]
     lines = []
     for factor in keys:
