@@ -62,7 +62,7 @@ rule study_comparison:
     resources:
         **STUDY_RESOURCES,
     params:
-        window_s=config["features"]["main_window_s"],
+        window_s=STUDY.config["features"]["main_window_s"],
         models=STUDY_SETTINGS.get("models"),
         density_factor=DENSITY_FACTOR,
         settings=STUDY_SETTINGS,
@@ -141,7 +141,7 @@ rule study_figures:
         # over the same stretch of fall and impact (study_dataset.py).
         origin="reference_gap" if STUDY_HAS_SCALING else "release",
         gap_label=factor_label(STUDY, HEIGHT_FACTOR) if STUDY_HAS_SCALING else None,
-        dpi=config["figures"]["dpi"],
+        dpi=STUDY.config["figures"]["dpi"],
     script:
         "../scripts/study_figures.py"
 
@@ -194,7 +194,7 @@ rule tex_study:
     params:
         name=STUDY.name,
         spec=STUDY.spec,
-        window_s=config["features"]["main_window_s"],
+        window_s=STUDY.config["features"]["main_window_s"],
         features=STUDY_SETTINGS["features"],
         confidence=STUDY_SETTINGS["beyond"]["uncertainty"]["confidence"],
         origin=rules.study_figures.params.origin,

@@ -15,7 +15,7 @@
   bootstrap interval over the pairs, the spread, and the mean against the chaos floor (a
   difference of two chaotic drops scatters by sqrt(2) chaos sd).
 
-A study's figure (publish/study_figures.py) and its report section read these two tables.
+A study's figures (publish/study_figures.py) and its report (publish/study_report.py) read these tables.
 """
 from __future__ import annotations
 
