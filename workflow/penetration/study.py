@@ -7,14 +7,16 @@ design (every combination, or a table of rows) and replicates (the release point
 config against the config schema, naming the file and the key of any error; `study_drops`
 expands it into one StudyDrop per drop, each with a readable key made of its factor values
 (e.g. "gap_0.01__rho_27.125"), stable across runs and across growing the study, since a level
-is written from its value alone.
+is written from its value alone. With `twins`, `study_twins` gives each drop's twin: the same
+drop with the twinned factors at the base config's value.
 
 `plan` says where each drop's files are: a drop whose settings and density are one of the
 campaign's own drops is that drop (results/drops/rho_<key>/, never run twice); any other is
 kept in the store, results/store/drops/rho_<key>__<digest>/, named by the digest of its
 settings (simulation/identity.py), so every study that needs it reads the same folder and a
 study that grows runs only its new drops. Beds likewise: the campaign's bed, or
-results/store/beds/<digest>/ for a study whose factors change the settle.
+results/store/beds/<digest>/ for a study whose factors change the settle. A twin the study
+needs only as a pair is planned too, marked twin_only.
 """
 from __future__ import annotations
 
