@@ -214,5 +214,8 @@ def test_paired_differences_give_the_mean_shift_of_twins_with_a_bootstrap_interv
     assert label["high"] < 0 and math.isclose(label["chaos_sd"], math.sqrt(2) * 0.001)
     assert math.isclose(label["z_chaos"], label["mean"] / (math.sqrt(2) * 0.001 / math.sqrt(n)))
     assert twins.set_index("quantity").loc["y_m", "mean"] == 0
+    # A pair whose twin is not included is no pair; with none left, no rows.
+    excluded = pd.DataFrame(rows).assign(included=lambda t: ~t["twin_only"])
+    assert study_comparison.paired_differences(excluded, pd.DataFrame(features), 0.05, "release", {}, 10, 1, 0.95).empty
     no_twins = pd.DataFrame(rows).assign(twin_key="")
     assert study_comparison.paired_differences(no_twins, pd.DataFrame(features), 0.05, "release", {}, 10, 1, 0.95).empty

@@ -143,6 +143,8 @@ def paired_differences(drops: pd.DataFrame, features: pd.DataFrame, window_s: fl
     table = window_table(drops, rows, window_s).merge(drops[["drop_id", "study_key", "twin_key"]], on="drop_id")
     by_key = table.set_index("study_key")
     pairs = table[table["twin_key"].fillna("").astype(str).isin(by_key.index)]
+    if pairs.empty:  # every pair lost a drop (excluded, capped)
+        return pd.DataFrame(columns=TWIN_COLUMNS)
     rng = np.random.default_rng(seed)
     picks = rng.integers(0, len(pairs), (resamples, len(pairs)))
     tail = 100 * (1 - confidence) / 2
