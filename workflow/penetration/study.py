@@ -21,6 +21,7 @@ needs only as a pair is planned too, marked twin_only.
 from __future__ import annotations
 
 import copy
+import functools
 import itertools
 import re
 from dataclasses import dataclass, field, replace
@@ -33,7 +34,7 @@ import yaml
 from penetration.config import ConfigError, load_schema, merge_into, read_config_file, validate, workflow_config
 from penetration.simulation import identity
 from penetration.simulation.beds import SHARED_BED_DIR
-from penetration.simulation.campaign import density_key
+from penetration.simulation.campaign import campaign_table, density_key
 
 SCHEMA_PATH = Path(__file__).resolve().parents[1] / "schemas" / "study.schema.yaml"
 STUDIES_DIR = Path(__file__).resolve().parents[2] / "studies"
@@ -68,11 +69,12 @@ class Study:
     config: dict  # config.yaml with the study's base, validated
 
 
-def _integer_keys() -> set[str]:
+@functools.lru_cache(maxsize=1)
+def _integer_keys() -> frozenset[str]:
     """The dotted config keys of integer type (bed.seed, bed.grain_count, drop.max_blocks, ...)."""
     schema = load_schema()
-    return {f"{section}.{key}" for section, sub in schema["properties"].items()
-            for key, spec in sub.get("properties", {}).items() if spec.get("type") == "integer"}
+    return frozenset(f"{section}.{key}" for section, sub in schema["properties"].items()
+                     for key, spec in sub.get("properties", {}).items() if spec.get("type") == "integer")
 
 
 def level_text(value: float) -> str:
@@ -316,16 +318,23 @@ def drop_config(study: Study, drop: StudyDrop) -> dict:
     return validate(_merged(study.config, drop.overrides))
 
 
-def plan(study: Study, campaign_config: dict, campaign_density_keys) -> list[PlannedDrop]:
+def campaign_density_keys(config: dict) -> list[str]:
+    """The density keys of the campaign's own drops: its table and the extra extrapolation drops
+    (beyond.extrapolation.densities_kg_m3), which a study drop with the same settings reuses."""
+    extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
+    return [*campaign_table(config["campaign"])["density_key"], *extra]
+
+
+def plan(study: Study, campaign_config: dict, campaign_keys=None) -> list[PlannedDrop]:
     """Where every drop of the study is (see the module docstring).
 
-    campaign_config: the workflow's config; campaign_density_keys: the keys of its drops (the
-    campaign table and its extra drops), which a study drop with the same settings reuses.
+    campaign_config: the workflow's config; campaign_keys: the density keys of its drops
+    (default: campaign_density_keys(campaign_config)).
     """
+    campaign_keys = set(campaign_density_keys(campaign_config) if campaign_keys is None else campaign_keys)
     shared_bed = campaign_config["campaign"].get("beds", "shared") == "shared"
     campaign_drop = identity.drop_settings(campaign_config)
     campaign_bed = identity.settle_settings(campaign_config)
-    campaign_keys = set(campaign_density_keys)
 
     def place(drop: StudyDrop) -> PlannedDrop:
         config = drop_config(study, drop)

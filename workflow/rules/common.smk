@@ -47,17 +47,24 @@ BED_COUNT = int(CAMPAIGN["bed_id"].max()) + 1
 # Folders of the settled beds under RESULTS ("bed" for the paper's shared bed).
 BED_DIRS = [bed_dir(k, BED_COUNT) for k in range(BED_COUNT)]
 BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
+
+
+def refuse_damaged_bed(folder):
+    """WorkflowError if the bed in RESULTS/<folder> differs from its record (or has none)."""
+    damage = bed_damage(Path(RESULTS) / folder)
+    if damage:
+        raise WorkflowError(
+            f"damaged bed: {damage}. No job was started. To settle it again, delete "
+            f"{RESULTS}/{folder}/ and rerun (the settle is seeded, so the same bed comes back; "
+            f"the drops on it then rerun too)."
+        )
+
+
 # A damaged bed is refused before any job is planned: Snakemake would re-settle it and delete
 # every finished drop on it (simulation/records.py). Only while planning: a cluster job parses
 # this file too, and may do so while another job is moving a new bed's files into place.
 for _bed_dir in BED_DIRS if workflow.is_main_process else []:
-    _damage = bed_damage(Path(RESULTS) / _bed_dir)
-    if _damage:
-        raise WorkflowError(
-            f"damaged bed: {_damage}. No job was started. To settle it again, delete "
-            f"{RESULTS}/{_bed_dir}/ and rerun (the settle is seeded, so the same bed comes back; "
-            f"the drops on it then rerun too)."
-        )
+    refuse_damaged_bed(_bed_dir)
 # A finished drop whose files differ from its integrity record is run again, alone: its record
 # (an output of the drop) is set aside as integrity.json.damaged, so Snakemake finds it missing
 # and plans that drop; the readers still check the files against it. Nothing is moved or

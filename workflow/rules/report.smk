@@ -19,6 +19,19 @@ REPORT_SECTIONS = sorted(glob.glob(os.path.join(REPORT_TEMPLATES, "sections", "*
 GENERATED_TEX = ["numbers", "table_metrics", "table_features", "table_comparison"]
 
 
+# The build of a report (this one, and a study's, study.smk): latexmk -cd runs pdflatex in the
+# build directory, so \input{generated/...} and \graphicspath{{../figures/}} resolve there, and
+# TEXINPUTS adds report/ for the templates (\input{figures/...}); -g forces a run (Snakemake
+# decided one is due); the PDF appears at its final path only by a rename after success.
+LATEX_BUILD = """
+        cp {input.source:q} {params.build_dir:q}/report.tex
+        TEXINPUTS=.:{params.templates:q}: latexmk -cd -g -pdf -interaction=nonstopmode -halt-on-error -outdir=build \
+            {params.build_dir:q}/report.tex >{log:q} 2>&1
+        cp {params.build_dir:q}/build/report.pdf {params.build_dir:q}/.report.pdf.partial
+        mv -f {params.build_dir:q}/.report.pdf.partial {output.pdf:q}
+        """
+
+
 rule tex_inputs:
     input:
         metrics=f"{RESULTS}/models/window_{MAIN_WINDOW_MS:03d}ms/metrics.json",
@@ -111,14 +124,4 @@ rule report:
         build_dir=REPORT_DIR,
         templates=REPORT_TEMPLATES,
     shell:
-        # latexmk -cd runs pdflatex in the build directory, so \input{generated/...} and
-        # \graphicspath{{../figures/}} resolve there, and TEXINPUTS adds report/ for the
-        # templates (\input{figures/...}); -g forces a run (Snakemake decided one is
-        # due); the PDF appears at its final path only by a rename after success.
-        """
-        cp {input.source:q} {params.build_dir:q}/report.tex
-        TEXINPUTS=.:{params.templates:q}: latexmk -cd -g -pdf -interaction=nonstopmode -halt-on-error -outdir=build \
-            {params.build_dir:q}/report.tex >{log:q} 2>&1
-        cp {params.build_dir:q}/build/report.pdf {params.build_dir:q}/.report.pdf.partial
-        mv -f {params.build_dir:q}/.report.pdf.partial {output.pdf:q}
-        """
+        LATEX_BUILD

@@ -3,15 +3,15 @@
 # its settings and density are a campaign drop's (rule drop), else it is kept in the shared
 # store under a digest of its settings (rules store_settle, store_drop, parse_store_trajectory),
 # so two studies that need one drop read one folder, and a grown study runs only its new drops.
-# The study's own tree is study.smk. Uses RESULTS, STUDY_NAME, DENSITY_KEYS, script_code()
-# (common.smk) and EXTRA_KEYS (beyond.smk).
+# The study's own tree is study.smk. Uses RESULTS, STUDY_NAME, script_code() and
+# refuse_damaged_bed() (common.smk).
 from penetration.simulation.identity import DIGEST_PATTERN
 from penetration.study import load_study, plan, plan_table, study_path
 
 if STUDY_NAME:
     STUDY = load_study(study_path(STUDY_NAME), config)
     STUDY_DIR = f"{RESULTS}/studies/{STUDY.name}"
-    STUDY_PLAN = plan(STUDY, config, DENSITY_KEYS + EXTRA_KEYS)
+    STUDY_PLAN = plan(STUDY, config)
 else:
     STUDY, STUDY_DIR, STUDY_PLAN = None, None, []
 # The store's drops and beds this study needs, by folder name.
@@ -45,12 +45,7 @@ STORE_RESOURCES_CONFIG = STUDY.config if STUDY else config
 # A damaged store bed is refused, as the campaign's bed is (common.smk): re-settling it would
 # rerun every drop on it.
 for _bed_digest in STORE_BED_SETTINGS if workflow.is_main_process else []:
-    _damage = bed_damage(Path(RESULTS, "store", "beds", _bed_digest))
-    if _damage:
-        raise WorkflowError(
-            f"damaged bed: {_damage}. No job was started. To settle it again, delete "
-            f"{RESULTS}/store/beds/{_bed_digest}/ and rerun (the drops on it then rerun too)."
-        )
+    refuse_damaged_bed(f"store/beds/{_bed_digest}")
 
 
 rule store_settle:

@@ -223,15 +223,8 @@ rule study_report:
         build_dir=STUDY_REPORT_DIR,
         templates=REPORT_TEMPLATES,
     shell:
-        # As rule report (report.smk): latexmk in the build directory, the templates found in
-        # report/ through TEXINPUTS, the PDF in place only after success.
-        """
-        cp {input.source:q} {params.build_dir:q}/report.tex
-        TEXINPUTS=.:{params.templates:q}: latexmk -cd -g -pdf -interaction=nonstopmode -halt-on-error -outdir=build \
-            {params.build_dir:q}/report.tex >{log:q} 2>&1
-        cp {params.build_dir:q}/build/report.pdf {params.build_dir:q}/.report.pdf.partial
-        mv -f {params.build_dir:q}/.report.pdf.partial {output.pdf:q}
-        """
+        # As rule report: latexmk in the build directory, the PDF in place only after success.
+        LATEX_BUILD
 
 
 # Everything of the study: its report, its figures and every output of every drop (so that a

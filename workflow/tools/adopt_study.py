@@ -16,7 +16,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.config import ConfigError, load_workflow_config  # noqa: E402
 from penetration.operations.adoption import adopt  # noqa: E402
-from penetration.simulation.campaign import campaign_table, density_key  # noqa: E402
 from penetration.study import load_study, plan, study_path  # noqa: E402
 
 
@@ -33,9 +32,7 @@ def main(argv=None) -> int:
     except ConfigError as error:
         print(f"adopt: {error}", file=sys.stderr)
         return 2
-    extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
-    planned = plan(study, config, [*campaign_table(config["campaign"])["density_key"], *extra])
-    report = adopt(planned, config["results_dir"], source)
+    report = adopt(plan(study, config), config["results_dir"], source)
     print("\n".join(report.lines()))
     return 1 if report.refused else 0
 

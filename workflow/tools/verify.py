@@ -23,7 +23,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from penetration.operations import verify  # noqa: E402
 from penetration.config import ConfigError, load_config  # noqa: E402
 from penetration.runtime import RECORD_NAME, MalformedFileError  # noqa: E402
-from penetration.simulation.campaign import density_key  # noqa: E402
 from penetration.study import drop_config, load_study, plan, study_path  # noqa: E402
 
 
@@ -34,9 +33,8 @@ def candidates(config: dict, results: Path, study: str | None) -> dict[str, dict
     if study is None:
         return {k: {"folder": f"drops/rho_{k}", "bed": "bed", "config": config, "density": None} for k in keys}
     loaded = load_study(study_path(study), config)
-    extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
     return {p.drop.key: {"folder": p.folder, "bed": p.bed_folder, "config": drop_config(loaded, p.drop),
-                         "density": p.drop.density_kg_m3} for p in plan(loaded, config, keys + extra)}
+                         "density": p.drop.density_kg_m3} for p in plan(loaded, config)}
 
 
 def main(argv=None) -> int:

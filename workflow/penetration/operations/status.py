@@ -25,7 +25,7 @@ from pathlib import Path
 from penetration.config import ConfigError, load_workflow_config
 from penetration.runtime import MalformedFileError, read_json, record_path
 from penetration.simulation.beds import bed_count, bed_dir
-from penetration.simulation.campaign import campaign_table, density_key
+from penetration.simulation.campaign import campaign_table
 from penetration.simulation.records import DROP_FILES, bed_damage, record_state
 from penetration.study import STUDY_TREE, load_study, plan, study_path
 
@@ -127,8 +127,7 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None, stud
                   *([("report", "report/report.pdf")] if n_beds == 1 else [])]
     else:
         loaded = load_study(study_path(study), config)
-        extra = [density_key(float(rho)) for rho in config["beyond"]["extrapolation"]["densities_kg_m3"]]
-        planned = plan(loaded, config, [*campaign_table(config["campaign"])["density_key"], *extra])
+        planned = plan(loaded, config)
         keys = [p.drop.key for p in planned]
         folders = {p.drop.key: p.folder for p in planned}
         beds = sorted({p.bed_folder for p in planned})

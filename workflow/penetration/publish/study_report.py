@@ -28,7 +28,7 @@ def _camel(text: str) -> str:
     return "".join(part.capitalize() for part in text.replace(".", "_").split("_") if part.isalpha())
 
 
-def level_text(value: float, key: str) -> str:
+def tex_level(value: float, key: str) -> str:
     """A level as the tables show it: gaps in mm, densities in kg/m^3, others as written."""
     if key.endswith("_m"):
         return f"{value * MM_PER_M:g}\\,mm"
@@ -111,7 +111,7 @@ def levels_table(levels: pd.DataFrame, summary: Mapping, origin: str, skip=()) -
         for level in sorted(part["level"].unique()):
             at = part[part["level"] == level].set_index("quantity")
             label, y, vy = at.loc[LABEL_COLUMN], at.loc["y_m"], at.loc["vy_m_s"]
-            cells = [tex_escape(factor), level_text(level, keys[factor]), fmt_int(label["n"]),
+            cells = [tex_escape(factor), tex_level(level, keys[factor]), fmt_int(label["n"]),
                      f"{fmt_mm(label['mean'])}\\,$\\pm$\\,{fmt_mm(label['se'])}", fmt_mm(label["sd"]),
                      tex_number(label["z_chaos"], 1),
                      f"{fmt_mm(y['mean'])}\\,$\\pm$\\,{fmt_mm(y['se'], 3)}",
@@ -130,7 +130,7 @@ def scores_table(scores: pd.DataFrame, summary: Mapping) -> str:
         if part.empty:
             continue
         for row in part.itertuples():
-            level = "" if row.protocol == "paper_split" else f"{tex_escape(row.factor)} = {level_text(row.level, keys[row.factor])}"
+            level = "" if row.protocol == "paper_split" else f"{tex_escape(row.factor)} = {tex_level(row.level, keys[row.factor])}"
             cells = [tex_escape(origin.replace("_", " ")), PROTOCOL_TEXT[row.protocol], level, MODEL_NAMES[row.model],
                      f"{row.n_train}/{row.n_test}", fmt_r2(row.cv_r2_mean), fmt_r2(row.test_r2),
                      fmt_mm(row.test_mae_m), fmt_mm(row.test_rmse_m)]
