@@ -69,8 +69,36 @@ def test_replicates_shift_the_release_point_and_name_the_shift(tmp_path):
     drops = study_drops(load_study(path))
     assert [d.key for d in drops] == ["rho_20.000__dx_-1um", "rho_20.000__dx_0um", "rho_20.000__dx_1um"]
     box_x = load_study(path).config["bed"]["box_x_m"]
-    assert [d.overrides["drop"]["intruder_x0_m"] for d in drops] == [box_x / 2 - 1e-6, box_x / 2, box_x / 2 + 1e-6]
+    assert [d.overrides.get("drop", {}).get("intruder_x0_m") for d in drops] == [box_x / 2 - 1e-6, None, box_x / 2 + 1e-6]
     assert math.isclose(drops[2].release_x_offset_m, 1e-6)
+
+
+def test_the_unshifted_replicate_is_the_drop_without_replicates(tmp_path):
+    replicated = study_file(tmp_path, "replicated", factors=[DENSITY], replicates={"release_x_offsets_um": [0, 1]})
+    single = study_file(tmp_path, "single", factors=[DENSITY])
+    (unshifted, _), (alone,) = plan(load_study(replicated), CAMPAIGN), plan(load_study(single), CAMPAIGN)
+    assert unshifted.drop.key == "rho_20.000__dx_0um" and alone.drop.key == "rho_20.000"
+    assert unshifted.folder == alone.folder
+
+
+def test_a_drop_time_step_equal_to_the_settle_step_is_the_default_drop(tmp_path):
+    step = CAMPAIGN["simulation"]["timestep_s"]
+    path = study_file(tmp_path, factors=[{"key": "simulation.drop_timestep_s", "label": "dt", "values": [step, 2 * step]},
+                                         {"key": "density_kg_m3", "label": "rho", "values": [float(CAMPAIGN_KEYS[0])]}])
+    same, doubled = plan(load_study(path), CAMPAIGN, CAMPAIGN_KEYS)
+    assert same.folder == f"drops/rho_{CAMPAIGN_KEYS[0]}" and same.drop.levels["dt"] == step
+    assert doubled.folder.startswith(STORE_DROPS) and doubled.settings["simulation"]["drop_timestep_s"] == 2 * step
+    assert doubled.bed_folder == same.bed_folder == "bed"  # the drops' step leaves the bed as it is
+
+
+def test_a_table_row_of_lists_is_every_combination_with_its_own_shifts(tmp_path):
+    path = study_file(tmp_path, factors=[{"key": "drop.gap_m", "label": "gap", "values": [0.001, 0.01]},
+                                         {"key": "density_kg_m3", "label": "rho", "values": [10, 40]}],
+                      design={"kind": "table", "rows": [{"gap": [0.001, 0.01], "rho": 10, "dx": [-1, 1]},
+                                                        {"gap": 0.01, "rho": [40]}]})
+    assert keys(path) == ["gap_0.001__rho_10.000__dx_-1um", "gap_0.001__rho_10.000__dx_1um",
+                          "gap_0.01__rho_10.000__dx_-1um", "gap_0.01__rho_10.000__dx_1um",
+                          "gap_0.01__rho_40.000__dx_0um"]
 
 
 def test_a_table_design_drops_only_its_rows(tmp_path):
@@ -99,6 +127,10 @@ def test_a_table_design_drops_only_its_rows(tmp_path):
      "a study needs the factor density_kg_m3"),
     ({"factors": [DENSITY], "design": {"kind": "table", "rows": [{"mu": 1}]}},
      "key 'design.rows.0': labels ['mu'], expected ['rho']"),
+    ({"factors": [DENSITY], "design": {"kind": "table", "rows": [{"rho": [20, 20]}]}},
+     "key 'design.rows.0.rho': "),
+    ({"factors": [{"key": "drop.gap_m", "label": "dx", "values": [0.01]}, DENSITY]},
+     "key 'factors': the label 'dx' is the release shift's"),
     ({"factors": [DENSITY], "base": {"material": {"friction": float("nan")}}},
      "base: config key 'material.friction' is not a finite number"),
 ])

@@ -48,6 +48,8 @@ DENSITY_FACTOR = "density_kg_m3"
 HEIGHT_FACTOR = "drop.gap_m"
 # The config sections a drop's simulation reads: a factor is one of their keys.
 FACTOR_SECTIONS = ("bed", "material", "simulation", "drop")
+# The key of a table row's own release shifts (micrometres); no factor may take it as its label.
+REPLICATE_LABEL = "dx"
 # A drop's key: label_value parts joined by "__", then the replicate's shift if there are several.
 KEY_PATTERN = r"[a-z][a-z0-9]*_-?[0-9.e+-]+(__[a-z][a-z0-9]*_-?[0-9.e+-]+)*(__dx_-?[0-9.]+um)?"
 
@@ -125,6 +127,9 @@ def _check_spec(spec: dict, path: Path) -> None:
                           f"(one level for a fixed density)")
     if len(set(labels)) != len(labels):
         raise ConfigError(f"study file {path}: key 'factors': labels {labels} repeat")
+    if REPLICATE_LABEL in labels:
+        raise ConfigError(f"study file {path}: key 'factors': the label '{REPLICATE_LABEL}' is the release shift's "
+                          f"(replicates, or a table row's own shifts)")
     for i, factor in enumerate(spec["factors"]):
         if factor["key"] != DENSITY_FACTOR and not _config_key_exists(factor["key"], config_schema):
             raise ConfigError(f"study file {path}: key 'factors.{i}.key': '{factor['key']}' is neither "
@@ -150,9 +155,9 @@ def _check_spec(spec: dict, path: Path) -> None:
     design = spec.get("design", {"kind": "full_factorial"})
     if design["kind"] == "table":
         for j, row in enumerate(design.get("rows") or []):
-            if sorted(row) != sorted(labels):
+            if sorted(set(row) - {REPLICATE_LABEL}) != sorted(labels):
                 raise ConfigError(f"study file {path}: key 'design.rows.{j}': labels {sorted(row)}, "
-                                  f"expected {sorted(labels)}")
+                                  f"expected {sorted(labels)} (and optionally {REPLICATE_LABEL})")
         if not design.get("rows"):
             raise ConfigError(f"study file {path}: key 'design.rows': a table design lists its rows")
     elif "rows" in design:
@@ -198,11 +203,22 @@ def _merged(config: dict, overrides: dict) -> dict:
     return merged
 
 
-def _combinations(spec: dict) -> list[tuple]:
+def _as_list(value) -> list:
+    return list(value) if isinstance(value, (list, tuple)) else [value]
+
+
+def _combinations(spec: dict) -> list[tuple[tuple, list]]:
+    """(factor values, release shifts in um) of every combination the design drops."""
     factors = spec["factors"]
-    if spec["design"]["kind"] == "table":
-        return [tuple(float(row[f["label"]]) for f in factors) for row in spec["design"]["rows"]]
-    return list(itertools.product(*(factor_levels(f) for f in factors)))
+    shifts = spec["replicates"]["release_x_offsets_um"]
+    if spec["design"]["kind"] != "table":
+        return [(values, shifts) for values in itertools.product(*(factor_levels(f) for f in factors))]
+    combinations = []
+    for row in spec["design"]["rows"]:
+        lists = [[float(v) for v in _as_list(row[f["label"]])] for f in factors]
+        row_shifts = _as_list(row.get(REPLICATE_LABEL, shifts))
+        combinations += [(values, row_shifts) for values in itertools.product(*lists)]
+    return combinations
 
 
 def _config_value(config: dict, dotted: str):
@@ -226,13 +242,16 @@ def _drops_and_twins(study: Study) -> list[tuple[StudyDrop, StudyDrop | None]]:
     spec, config = study.spec, study.config
     factors = spec["factors"]
     twinned = set(spec.get("twins", {}).get("factors", []))
-    offsets_um = spec["replicates"]["release_x_offsets_um"]
+    combinations = _combinations(spec)
+    # Keys name the shift when any drop has a replicate, or when the shifts differ between rows.
+    replicated = (any(len(shifts) > 1 for _, shifts in combinations)
+                  or len({float(s) for _, shifts in combinations for s in shifts}) > 1)
     pairs = []
-    for values in _combinations(spec):
+    for values, shifts in combinations:
         base = tuple(_config_value(config, f["key"]) if f["label"] in twinned else v for f, v in zip(factors, values))
-        for offset_um in offsets_um:
-            drop = _drop(factors, values, float(offset_um), len(offsets_um) > 1, config)
-            twin = _drop(factors, base, float(offset_um), len(offsets_um) > 1, config) if twinned else None
+        for offset_um in shifts:
+            drop = _drop(factors, values, float(offset_um), replicated, config)
+            twin = _drop(factors, base, float(offset_um), replicated, config) if twinned else None
             pairs.append((drop, twin))
     drops = [drop for drop, _ in pairs]
     keys = [drop.key for drop in drops]
@@ -257,7 +276,9 @@ def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool
             merge_into(overrides, _nested(factor["key"], value))
             parts.append(f"{factor['label']}_{level_text(value)}")
     offset_m = offset_um * 1e-6
-    if offset_um or replicated:
+    # An unshifted drop keeps the config's release point, so that it is the same drop (same
+    # digest) as the one another study or the campaign asks for without replicates.
+    if offset_um:
         box_x = overrides.get("bed", {}).get("box_x_m", config["bed"]["box_x_m"])
         centre = config["drop"].get("intruder_x0_m")
         x0 = (box_x / 2 if centre is None else centre) + offset_m
@@ -314,8 +335,14 @@ def factor_label(study: Study, key: str) -> str:
 
 
 def drop_config(study: Study, drop: StudyDrop) -> dict:
-    """The validated config one drop of the study runs with."""
-    return validate(_merged(study.config, drop.overrides))
+    """The validated config one drop of the study runs with. A drop time step equal to the
+    settle's is written as null (the default, which means the same step), so that a study with a
+    drop_timestep_s level at the settle's step shares its drops with every other study."""
+    config = validate(_merged(study.config, drop.overrides))
+    simulation = config["simulation"]
+    if simulation.get("drop_timestep_s") == simulation["timestep_s"]:
+        simulation["drop_timestep_s"] = None
+    return config
 
 
 def campaign_density_keys(config: dict) -> list[str]:

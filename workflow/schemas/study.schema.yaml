@@ -45,7 +45,7 @@ properties:
       properties:
         key:
           type: string
-          pattern: "^(density_kg_m3|[a-z_]+\\.[a-z0-9_]+)$"
+          pattern: "^(density_kg_m3|[a-z_]+\\.[A-Za-z0-9_]+)$"
           description: "density_kg_m3, or a dotted config key such as drop.gap_m"
         label:
           type: string
@@ -77,8 +77,16 @@ properties:
       rows:
         type: array
         minItems: 1
-        description: "kind table: one mapping of factor label to value per drop"
-        items: {type: object, additionalProperties: {type: number}}
+        description: >-
+          kind table: one mapping of factor label to value per drop; a list of values stands for
+          each of them (a row of lists is every combination of its lists), and the optional key
+          dx gives the row's own release shifts in micrometres, in place of replicates
+        items:
+          type: object
+          additionalProperties:
+            oneOf:
+              - {type: number}
+              - {type: array, minItems: 1, uniqueItems: true, items: {type: number}}
   twins:
     type: object
     additionalProperties: false
