@@ -2,7 +2,6 @@
 replicates, and drop keys that are readable and stay the same when a study grows."""
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -241,46 +240,6 @@ def test_the_documented_study_example_plans_as_the_docs_say(tmp_path):
     assert len(drops) == 3 * 6 * 3
     assert len({p.bed_folder for p in drops.values()}) == 3  # friction changes the settle: one bed each
     assert "mu_0.3__rho_10.000__dx_-1um" in drops
-
-
-def test_the_extrapolation_study_reproduces_the_shipped_extrapolation_dataset():
-    # The ported special case: the same three drops, read from the campaign, give the same rows.
-    shipped = REPO / "results" / "beyond" / "extrapolation" / "dataset"
-    tree = REPO / "results" / "studies" / "extrapolation" / "dataset"
-    old = pd.read_csv(shipped / "drops.csv", dtype=str).drop(columns="drop_id")
-    new = pd.read_csv(tree / "drops.csv", dtype=str)
-    assert list(new["drop_folder"]) == [f"drops/rho_{key}" for key in old["density_key"]]
-    pd.testing.assert_frame_equal(new[old.columns], old)
-    old_features = pd.read_csv(shipped / "features.csv", dtype=str).drop(columns="drop_id")
-    new_features = pd.read_csv(tree / "features.csv", dtype=str)
-    release = new_features[new_features["window_origin"] == "release"].reset_index(drop=True)
-    pd.testing.assert_frame_equal(release[old_features.columns], old_features)
-
-
-def test_the_independent_beds_study_reproduces_the_shipped_independent_bed_dataset():
-    # The ported special case: the campaign's 30 drops on beds of their own, adopted into the
-    # store (operations/adoption.py), give the rows that campaign's dataset holds.
-    shipped = pd.read_csv(REPO / "results" / "independent_beds" / "dataset" / "drops.csv", dtype=str)
-    study = pd.read_csv(REPO / "results" / "studies" / "independent_beds" / "dataset" / "drops.csv", dtype=str)
-    twins = study[study["twin_only"] == "True"]
-    study = study[study["twin_only"] == "False"].reset_index(drop=True)
-    assert len(study) == 30 and study["bed_folder"].nunique() == 30
-    # Their twins: the same densities on the campaign's bed, the campaign's own drops.
-    assert sorted(twins["density_key"]) == sorted(study["density_key"]) and set(twins["bed_folder"]) == {"bed"}
-    columns = [c for c in shipped.columns if c not in ("drop_id", "bed_id")]
-    pd.testing.assert_frame_equal(study[columns], shipped[columns])
-    assert set(study["drop_folder"].str.slice(0, 12)) == {"store/drops/"}
-
-
-def test_the_independent_beds_twins_reproduce_the_shipped_shared_bed_comparison():
-    # Drop minus twin is the independent-bed drop minus its shared-bed drop (bed_comparison.py).
-    shipped = json.loads((REPO / "results" / "beyond" / "independent_beds" / "summary.json").read_text())
-    twins = pd.read_csv(REPO / "results" / "studies" / "independent_beds" / "comparison" / "twins.csv")
-    label = twins[(twins["window_origin"] == "release") & (twins["quantity"] == "penetration_depth_m")].iloc[0]
-    assert label["n"] == shipped["n_pairs"] == 30
-    assert math.isclose(label["mean"], shipped["difference_mean_m"], rel_tol=1e-12)
-    assert math.isclose(label["sd"], shipped["difference_sd_m"], rel_tol=1e-12)
-    assert math.isclose(label["se"], shipped["difference_mean_se_m"], rel_tol=1e-12)
 
 
 def test_a_twin_factor_must_be_a_factor_and_not_the_density(tmp_path):

@@ -148,6 +148,64 @@ def test_level_statistics_give_means_standard_errors_and_z_against_the_chaos_flo
     assert study_comparison.chaos_floor({"available": False}) == {}
 
 
+def _replicate_table():
+    """Two time steps x two densities; replicates: 3, 3, 2, 1 drops (the last cell alone)."""
+    cells = [(1e-6, 10.0, [0.010, 0.012, 0.014]), (2e-6, 10.0, [0.013, 0.015, 0.017]),
+             (1e-6, 45.0, [0.060, 0.064]), (2e-6, 45.0, [0.070])]
+    rows = []
+    for dt, rho, labels in cells:
+        for k, label in enumerate(labels):
+            rows.append({"level_dt": dt, "level_rho": rho, "cell": f"dt_{dt:g}__rho_{rho:g}", LABEL_COLUMN: label,
+                         **{column: float(k) for column in FEATURE_COLUMNS}})
+    return pd.DataFrame(rows).assign(drop_id=lambda t: range(len(t)))
+
+
+def test_a_cell_is_a_drop_key_without_its_release_shift():
+    assert study_comparison.cell_key("dt_1e-06__rho_10.000__dx_-0.75um") == "dt_1e-06__rho_10.000"
+    assert study_comparison.cell_key("gap_0.01__rho_27.125") == "gap_0.01__rho_27.125"
+
+
+def test_cells_compare_as_ensembles_against_the_base_level_with_the_others_alike():
+    cells = study_comparison.cell_statistics(_replicate_table(), ["dt", "rho"], "release")
+    label = cells[cells["quantity"] == LABEL_COLUMN].set_index("cell")
+    assert list(label.index) == ["dt_1e-06__rho_10", "dt_2e-06__rho_10", "dt_1e-06__rho_45", "dt_2e-06__rho_45"]
+    assert list(label["n"]) == [3, 3, 2, 1] and math.isclose(label.loc["dt_2e-06__rho_10", "mean"], 0.015)
+    assert math.isclose(label.loc["dt_1e-06__rho_45", "sd"], 0.004 / math.sqrt(2))
+    assert math.isnan(label.loc["dt_2e-06__rho_45", "se"])
+    floor = {LABEL_COLUMN: 0.001}
+    differences = study_comparison.cell_differences(cells, ["dt", "rho"], {"dt": 1e-6}, floor)
+    at10 = differences[differences["quantity"] == LABEL_COLUMN].set_index("cell").loc["dt_2e-06__rho_10"]
+    se = 0.002 / math.sqrt(3)
+    assert at10["reference_cell"] == "dt_1e-06__rho_10" and math.isclose(at10["difference"], 0.003)
+    assert math.isclose(at10["z"], 0.003 / math.hypot(se, se)) and at10["means_agree"]  # z = 1.84
+    assert math.isclose(at10["sd_ratio"], 1.0) and at10["spreads_alike"]
+    assert math.isclose(at10["z_chaos"], 0.003 / (0.001 * math.sqrt(2 / 3)))
+    at45 = differences[differences["quantity"] == LABEL_COLUMN].set_index("cell").loc["dt_2e-06__rho_45"]
+    assert math.isnan(at45["z"]) and math.isclose(at45["z_chaos"], 0.008 / (0.001 * math.sqrt(1 + 1 / 2)))
+    # A reference level the study does not have: its smallest level instead.
+    assert set(study_comparison.cell_differences(cells, ["dt", "rho"], {"dt": 5e-7}, floor)["reference_level"]) == {1e-6}
+    pooled = study_comparison.pooled_spread(cells).set_index("quantity").loc[LABEL_COLUMN]
+    assert pooled["cells"] == 3 and pooled["df"] == 2 + 2 + 1
+    assert math.isclose(pooled["pooled_sd"], math.sqrt((2 * 0.002 ** 2 + 2 * 0.002 ** 2 + 0.004 ** 2 / 2) / 5))
+
+
+def test_the_cells_tables_and_macros_show_the_cells_in_display_units():
+    table = _replicate_table().assign(contact_time_kinematic_s=0.028, contact_time_geometric_s=0.0277)
+    cells = study_comparison.cell_statistics(table, ["dt", "rho"], "release")
+    summary = {"factors": [{"label": "dt", "key": "simulation.drop_timestep_s"}, {"label": "rho", "key": "density_kg_m3"}]}
+    rows = study_report.cells_table(cells, summary, "release").splitlines()
+    assert len(rows) == 4 and rows[0].startswith("1e-06 & 10 & 3 & 12.00\\,$\\pm$\\,1.15 & 2.00 & 28.00 & ")
+    assert rows[3].split(" & ")[3] == "70.00"  # a cell of one drop: no standard error
+    m = report.Macros()
+    study_report.cell_macros(m, cells, study_comparison.pooled_spread(cells), {LABEL_COLUMN: 0.0015}, "release")
+    assert m.values["StudyReplicates"] == "1 to 3" and m.flags["StudyHasReplicates"] and m.values["StudyPooledDf"] == "5"
+    assert m.values["StudyChaosFloorMm"] == "1.500"
+    differences = study_comparison.cell_differences(cells, ["dt", "rho"], {"dt": 1e-6}, {})
+    lines = study_report.cell_differences_table(differences, summary, "release", 0.05, (0.6, 0.8), (0.8, 1.0)).splitlines()
+    assert lines[0].startswith("dt 2e-06 vs 1e-06 & dt\\_2e-06 rho\\_10 & $d_{\\mathrm{pen}}$ (mm) & 15.000 & 12.000 & 1.8 & 1.00")
+    assert lines.count("\\midrule") == 1  # one rule between the two cells' quantities
+
+
 def test_the_impact_macros_say_whether_the_law_lies_inside_the_intervals():
     fit = {"n": 30, "reached_floor": 2, "above_surface": 0, "density_ratio_min": 0.33, "density_ratio_max": 1.5, "floor_clearance_limit_m": 0.004, "confidence": 0.95, "r2": 0.9,
            "prefactor_m": 0.05, "density_ratio_exponent": 0.9, "density_ratio_low": 0.8, "density_ratio_high": 1.0,

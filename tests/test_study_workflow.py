@@ -76,7 +76,7 @@ def test_a_study_runs_only_its_new_drops_and_reads_the_campaigns_own(study_run):
 def test_the_study_report_quotes_its_artifacts(study_run):
     tree = study_run["results"] / "studies" / "toy_height"
     assert (tree / "report" / "report.pdf").stat().st_size > 20_000
-    for name in ("levels", "scaling"):
+    for name in ("levels", "scaling", "cells"):
         assert (tree / "figures" / f"{name}.png").stat().st_size > 10_000
     fit = json.loads((tree / "impact_scaling" / "fit.json").read_text())
     numbers = parse_macros((tree / "report" / "generated" / "impact_numbers.tex").read_text())
@@ -86,6 +86,18 @@ def test_the_study_report_quotes_its_artifacts(study_run):
     assert flags["StudyHasImpactScaling"]
     levels = pd.read_csv(tree / "comparison" / "levels.csv")
     assert set(levels["factor"]) == {"gap", "rho"} and set(levels["window_origin"]) == {"release", "reference_gap"}
+    # One cell per included drop (no replicates); each higher-gap cell against the base gap.
+    included = pd.read_csv(tree / "dataset" / "drops.csv")
+    included = included[included["included"]]
+    cells = pd.read_csv(tree / "comparison" / "cells.csv")
+    assert cells.groupby("window_origin")["cell"].nunique().to_dict() == {"reference_gap": len(included),
+                                                                           "release": len(included)}
+    assert (cells["n"] == 1).all()
+    assert parse_macros((tree / "report" / "generated" / "study_numbers.tex").read_text())["StudyCells"] == str(len(included))
+    differences = pd.read_csv(tree / "comparison" / "cell_differences.csv")
+    label = differences[(differences["quantity"] == "penetration_depth_m") & (differences["window_origin"] == "release")]
+    paired = included.groupby("level_rho")["level_gap"].nunique().eq(2).sum()
+    assert len(label) == paired and set(label["reference_level"]) <= {study_run["gap"]}
 
 
 def test_a_grown_study_plans_only_its_new_drops(study_run):

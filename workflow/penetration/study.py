@@ -334,6 +334,21 @@ def factor_label(study: Study, key: str) -> str:
     return next(f["label"] for f in study.spec["factors"] if f["key"] == key)
 
 
+def base_levels(study: Study) -> dict[str, float]:
+    """Factor label -> the base config's value of its key, the level other levels are compared
+    with (the density has none; a null drop time step is the settle's)."""
+    levels = {}
+    for factor in study.spec["factors"]:
+        if factor["key"] == DENSITY_FACTOR:
+            continue
+        value = _config_value(study.config, factor["key"])
+        if factor["key"] == "simulation.drop_timestep_s" and value is None:
+            value = study.config["simulation"]["timestep_s"]
+        if value is not None:
+            levels[factor["label"]] = float(value)
+    return levels
+
+
 def drop_config(study: Study, drop: StudyDrop) -> dict:
     """The validated config one drop of the study runs with. A drop time step equal to the
     settle's is written as null (the default, which means the same step), so that a study with a

@@ -4,7 +4,7 @@
 # store.smk. Uses RESULTS, script_code() (common.smk), STUDY, STUDY_PLAN, study_files()
 # (store.smk) and REPORT_TEMPLATES (report.smk).
 from penetration.learning.impact_scaling import FLOOR_CLEARANCE_DIAMETERS
-from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, factor_label
+from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, base_levels, factor_label
 
 STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
 STUDY_BED_FOLDERS = sorted({p.bed_folder for p in STUDY_PLAN})
@@ -57,6 +57,9 @@ rule study_comparison:
         levels=f"{STUDY_DIR}/comparison/levels.csv",
         scores=f"{STUDY_DIR}/comparison/scores.csv",
         twins=f"{STUDY_DIR}/comparison/twins.csv",
+        cells=f"{STUDY_DIR}/comparison/cells.csv",
+        cell_differences=f"{STUDY_DIR}/comparison/cell_differences.csv",
+        pooled_spread=f"{STUDY_DIR}/comparison/pooled_spread.csv",
     log:
         f"{STUDY_LOGS}/study_comparison.log",
     resources:
@@ -65,6 +68,12 @@ rule study_comparison:
         window_s=STUDY.config["features"]["main_window_s"],
         models=STUDY_SETTINGS.get("models"),
         density_factor=DENSITY_FACTOR,
+        # Cells are compared with the cell at the base config's level (not for twinned factors).
+        references={
+            label: value
+            for label, value in base_levels(STUDY).items()
+            if label not in STUDY.spec.get("twins", {}).get("factors", [])
+        },
         settings=STUDY_SETTINGS,
     script:
         "../scripts/study_comparison.py"
@@ -117,6 +126,7 @@ rule study_figures:
             else {}
         ),
         levels=rules.study_comparison.output.levels,
+        cells=rules.study_comparison.output.cells,
         noise_floor=rules.study_comparison.input.noise_floor,
         code=script_code("study_figures"),
     output:
@@ -130,6 +140,8 @@ rule study_figures:
         ),
         levels_pdf=f"{STUDY_DIR}/figures/levels.pdf",
         levels_png=f"{STUDY_DIR}/figures/levels.png",
+        cells_pdf=f"{STUDY_DIR}/figures/cells.pdf",
+        cells_png=f"{STUDY_DIR}/figures/cells.png",
     log:
         f"{STUDY_LOGS}/study_figures.log",
     resources:
@@ -137,6 +149,7 @@ rule study_figures:
     params:
         settings=STUDY_SETTINGS,
         factors=STUDY_FACTOR_TITLES,
+        density_label=factor_label(STUDY, DENSITY_FACTOR),
         # The height study's drops reach the bed at different times: its levels are compared
         # over the same stretch of fall and impact (study_dataset.py).
         origin="reference_gap" if STUDY_HAS_SCALING else "release",
@@ -170,6 +183,10 @@ rule tex_study:
         levels=rules.study_comparison.output.levels,
         scores=rules.study_comparison.output.scores,
         twins=rules.study_comparison.output.twins,
+        cells=rules.study_comparison.output.cells,
+        cell_differences=rules.study_comparison.output.cell_differences,
+        pooled_spread=rules.study_comparison.output.pooled_spread,
+        noise_floor=rules.study_comparison.input.noise_floor,
         code=script_code("tex_study"),
     output:
         **(
@@ -185,6 +202,8 @@ rule tex_study:
         table_levels=f"{STUDY_REPORT_DIR}/generated/study_table_levels.tex",
         table_scores=f"{STUDY_REPORT_DIR}/generated/study_table_scores.tex",
         table_twins=f"{STUDY_REPORT_DIR}/generated/study_table_twins.tex",
+        table_cells=f"{STUDY_REPORT_DIR}/generated/study_table_cells.tex",
+        table_cell_differences=f"{STUDY_REPORT_DIR}/generated/study_table_cell_differences.tex",
     log:
         f"{STUDY_LOGS}/tex_study.log",
     resources:
@@ -209,6 +228,7 @@ rule study_report:
         generated=list(rules.tex_study.output),
         figures=[
             rules.study_figures.output.levels_pdf,
+            rules.study_figures.output.cells_pdf,
             *([rules.study_figures.output.scaling_pdf] if STUDY_HAS_SCALING else []),
         ],
     output:

@@ -1,4 +1,4 @@
-"""Snakemake adapter: a study's levels figure, and its impact-scaling figure when it has that analysis."""
+"""Snakemake adapter: a study's levels and cells figures, and its impact-scaling figure when it has that analysis."""
 import pandas as pd
 
 from penetration.learning import study_comparison
@@ -18,6 +18,12 @@ def main(snakemake):
                                           p.origin)
         save_figure(fig, snakemake.output.levels_pdf, snakemake.output.levels_png, p.dpi)
         log.info("levels figure: %d factors, %s windows", len(p.factors), p.origin)
+        cells = read_csv(i.cells)
+        fig = study_figures.cells_figure(cells, p.factors, p.density_label, features["main_window_s"],
+                                         features["early_subwindow_fraction"], features["late_subwindow_fraction"],
+                                         p.origin)
+        save_figure(fig, snakemake.output.cells_pdf, snakemake.output.cells_png, p.dpi)
+        log.info("cells figure: %d cells", cells["cell"].nunique())
         if "scaling_pdf" in snakemake.output.keys():
             drops = read_drops(i.drops)
             fig = study_figures.scaling_figure(drops[drops["included"]], f"{LEVEL_PREFIX}{p.gap_label}", read_json(i.fit),

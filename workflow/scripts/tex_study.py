@@ -1,6 +1,7 @@
 """Snakemake adapter: the generated TeX of a study's report (penetration.publish.study_report)."""
 import pandas as pd
 
+from penetration.learning.study_comparison import chaos_floor
 from penetration.publish import study_report
 from penetration.runtime import atomic_path, logged, read_csv, read_json
 from penetration.vocabulary import read_drops
@@ -18,6 +19,11 @@ def main(snakemake):
         macros = study_report.study_macros(p.name, p.spec, summary, read_drops(i.drops), scores, p.window_s, p.confidence)
         twins = read_csv(i.twins)
         study_report.twin_macros(macros, twins, p.origin)
+        cells, differences = read_csv(i.cells), read_csv(i.cell_differences)
+        study_report.cell_macros(macros, cells, read_csv(i.pooled_spread), chaos_floor(read_json(i.noise_floor)), p.origin)
+        macros.add("StudyCellsHead", study_report.cells_header(summary))
+        macros.add("StudyCellsColumns", "l" * len(summary["factors"]) + "rrrrr")
+        macros.flag("StudyHasCellDifferences", not differences.empty)
         write(o.numbers, macros.render())
         features = p.features
         write(o.table_twins, study_report.twins_table(twins, p.origin, p.window_s, features["early_subwindow_fraction"],
@@ -26,6 +32,10 @@ def main(snakemake):
         write(o.table_levels, study_report.levels_table(levels, summary, p.origin,
                                                                  p.spec.get("twins", {}).get("factors", [])))
         write(o.table_scores, study_report.scores_table(scores, summary))
+        write(o.table_cells, study_report.cells_table(cells, summary, p.origin))
+        write(o.table_cell_differences, study_report.cell_differences_table(
+            differences, summary, p.origin, p.window_s, features["early_subwindow_fraction"],
+            features["late_subwindow_fraction"]))
         if "impact_numbers" in o.keys():
             fit, kd = read_json(i.fit), pd.read_csv(i.kd)
             exponents, stopping = pd.read_csv(i.exponents), pd.read_csv(i.stopping)

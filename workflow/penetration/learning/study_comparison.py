@@ -5,6 +5,12 @@
   difference from the factor's first level as a z-score against the chaos floor: the spread
   that replicate drops differing only by a micrometre shift of the release point show
   (learning/noise_floor.py). |z| < 2 is a difference the chaos of one drop can make.
+- `cell_statistics`: the same per cell, a combination of every factor's level, whose drops
+  differ only by the release shift (replicates): their mean, standard error and spread;
+  `cell_differences` compares each cell with the cell that has one factor at its first level and
+  the others alike, as an ensemble comparison (z of the means against their combined standard
+  errors, the ratio of the spreads) and against the chaos floor; `pooled_spread` pools the
+  spread within the cells (the chaos floor a study of replicates measures).
 - `model_scores`: the paper's models (Ridge, Random Forest on the six features) under the
   paper's protocol (the seeded 80/20 split), and level-wise: for each factor but the density,
   trained on the drops of every other level and tested on one (leave one level out), and
@@ -20,17 +26,32 @@ A study's figures (publish/study_figures.py) and its report (publish/study_repor
 from __future__ import annotations
 
 import math
+import re
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from penetration.learning.models import error_scores, hyperparameter_grids, split_drop_ids, tune, window_table
-from penetration.vocabulary import FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MODEL_KEYS, WINDOW_ORIGINS
+from penetration.vocabulary import DROP_COLUMNS, FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MODEL_KEYS, WINDOW_ORIGINS
 
 QUANTITIES = (LABEL_COLUMN, *FEATURE_COLUMNS)
+# A cell's statistics also give its contact times (the calibration's measure), which depend on
+# the bed and the release point, not on the window.
+CONTACT_TIME_COLUMNS = tuple(c.name for c in DROP_COLUMNS if c.name.startswith("contact_time_"))
+CELL_QUANTITIES = (*QUANTITIES, *CONTACT_TIME_COLUMNS)
 LEVEL_COLUMNS = ["window_origin", "factor", "level", "quantity", "n", "mean", "se", "sd", "difference", "z_chaos"]
 TWIN_COLUMNS = ["window_origin", "quantity", "n", "mean", "se", "low", "high", "sd", "chaos_sd", "z_chaos"]
+CELL_COLUMNS = ["window_origin", "cell", "quantity", "n", "mean", "sd", "se"]
+CELL_DIFFERENCE_COLUMNS = ["window_origin", "factor", "level", "reference_level", "cell", "reference_cell", "quantity",
+                           "n", "n_reference", "mean", "mean_reference", "difference", "z", "sd_ratio", "means_agree",
+                           "spreads_alike", "z_chaos"]
+POOLED_COLUMNS = ["window_origin", "quantity", "cells", "drops", "df", "pooled_sd"]
+# Two ensembles agree in mean when z <= Z_LIMIT (two combined standard errors), and in spread
+# when sd / sd_reference lies within [1 / SPREAD_RATIO_LIMIT, SPREAD_RATIO_LIMIT]: with five
+# members the sample sd is itself uncertain by ~35 %, so a tighter band would flag noise.
+Z_LIMIT = 2.0
+SPREAD_RATIO_LIMIT = 3.0
 SCORE_COLUMNS = ["window_origin", "protocol", "factor", "level", "model", "n_train", "n_test", "cv_r2_mean",
                  "test_r2", "test_mae_m", "test_rmse_m"]
 # At least this many training drops for a grid search with the config's CV folds.
@@ -53,8 +74,14 @@ def factor_labels(drops: pd.DataFrame) -> list[str]:
     return [c.removeprefix(LEVEL_PREFIX) for c in drops.columns if c.startswith(LEVEL_PREFIX)]
 
 
+def cell_key(study_key: str) -> str:
+    """The cell of a drop: its key without the release shift ("rho_10.000__dx_-1um" -> "rho_10.000")."""
+    return re.sub(r"__dx_-?[0-9.]+um$", "", study_key)
+
+
 def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, origin: str) -> pd.DataFrame:
-    """Included drops with their features of one window and origin, the label and the levels."""
+    """Included drops with their features of one window and origin, the label, the levels and
+    the cell."""
     if origin not in WINDOW_ORIGINS:
         raise ValueError(f"unknown window origin {origin!r}; expected one of {sorted(WINDOW_ORIGINS)}")
     rows = features[features["window_origin"] == origin]
@@ -63,7 +90,9 @@ def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, or
     own = drops[~drops["twin_only"].astype(bool)] if "twin_only" in drops else drops
     usable = own[own["drop_id"].isin(rows["drop_id"])]
     table = window_table(usable, rows, window_s)
-    return table.merge(drops[["drop_id", *levels]], on="drop_id", validate="one_to_one")
+    table = table.merge(drops[["drop_id", "study_key", *CONTACT_TIME_COLUMNS, *levels]], on="drop_id",
+                        validate="one_to_one")
+    return table.assign(cell=table["study_key"].map(cell_key))
 
 
 def level_statistics(table: pd.DataFrame, factors: Sequence[str], floor: Mapping[str, float],
@@ -88,6 +117,73 @@ def level_statistics(table: pd.DataFrame, factors: Sequence[str], floor: Mapping
                              "n": n, "mean": float(values.mean()), "se": sd / math.sqrt(n) if n > 1 else math.nan,
                              "sd": sd, "difference": difference, "z_chaos": z})
     return pd.DataFrame(rows, columns=LEVEL_COLUMNS)
+
+
+def _summary(values: np.ndarray) -> dict:
+    n = len(values)
+    sd = float(np.std(values, ddof=1)) if n > 1 else math.nan
+    return {"n": n, "mean": float(values.mean()), "sd": sd, "se": sd / math.sqrt(n) if n > 1 else math.nan}
+
+
+def cell_statistics(table: pd.DataFrame, factors: Sequence[str], origin: str) -> pd.DataFrame:
+    """Rows of CELL_COLUMNS plus one level_<label> column per factor: each cell's drops (the
+    replicates of one combination of levels), per quantity of CELL_QUANTITIES the table has, in
+    the table's order of cells."""
+    levels = [f"{LEVEL_PREFIX}{factor}" for factor in factors]
+    rows = []
+    for cell, part in table.groupby("cell", sort=False):
+        for quantity in (q for q in CELL_QUANTITIES if q in part):
+            rows.append({"window_origin": origin, "cell": cell, **part[levels].iloc[0].to_dict(), "quantity": quantity,
+                         **_summary(part[quantity].to_numpy(float))})
+    return pd.DataFrame(rows, columns=[*CELL_COLUMNS[:2], *levels, *CELL_COLUMNS[2:]])
+
+
+def cell_differences(cells: pd.DataFrame, factors: Sequence[str], references: Mapping[str, float],
+                     floor: Mapping[str, float]) -> pd.DataFrame:
+    """Rows of CELL_DIFFERENCE_COLUMNS: for each factor of `references` (label -> reference
+    level: the base config's value, or the factor's smallest level where that is not one of its
+    levels), every cell against the cell with that factor at its reference level and every other
+    factor (of `factors`) alike, where the study has that cell. z = |mean - mean_reference| /
+    sqrt(se^2 + se_reference^2) needs replicates in both; z_chaos is the difference against the
+    chaos floor (as level_statistics)."""
+    rows = []
+    for factor, reference in references.items():
+        column = f"{LEVEL_PREFIX}{factor}"
+        others = [f"{LEVEL_PREFIX}{f}" for f in factors if f != factor]
+        first = reference if (cells[column] == reference).any() else cells[column].min()
+        matched = cells[cells[column] == first].set_index([*others, "window_origin", "quantity"])
+        for row in cells[cells[column] != first].itertuples(index=False):
+            row = row._asdict()
+            at = (*(row[c] for c in others), row["window_origin"], row["quantity"])
+            if at not in matched.index:
+                continue
+            ref = matched.loc[at]
+            combined_se = math.hypot(row["se"], ref["se"])
+            difference = row["mean"] - ref["mean"]
+            z = abs(difference) / combined_se if combined_se > 0 else math.nan
+            ratio = row["sd"] / ref["sd"] if ref["sd"] > 0 else math.nan
+            chaos = floor.get(row["quantity"])
+            rows.append({
+                "window_origin": row["window_origin"], "factor": factor, "level": float(row[column]),
+                "reference_level": float(first), "cell": row["cell"], "reference_cell": ref["cell"],
+                "quantity": row["quantity"], "n": row["n"], "n_reference": int(ref["n"]), "mean": row["mean"],
+                "mean_reference": float(ref["mean"]), "difference": difference, "z": z, "sd_ratio": ratio,
+                "means_agree": bool(z <= Z_LIMIT) if z == z else None,
+                "spreads_alike": bool(1 / SPREAD_RATIO_LIMIT <= ratio <= SPREAD_RATIO_LIMIT) if ratio == ratio else None,
+                "z_chaos": difference / (chaos * math.sqrt(1 / row["n"] + 1 / ref["n"])) if chaos else math.nan})
+    return pd.DataFrame(rows, columns=CELL_DIFFERENCE_COLUMNS)
+
+
+def pooled_spread(cells: pd.DataFrame) -> pd.DataFrame:
+    """Rows of POOLED_COLUMNS: per origin and quantity, the sd pooled over the cells with
+    replicates, sqrt(sum (n_i - 1) sd_i^2 / sum (n_i - 1)); empty without replicates."""
+    rows = []
+    replicated = cells[cells["n"] > 1]
+    for (origin, quantity), part in replicated.groupby(["window_origin", "quantity"], sort=False):
+        df = int((part["n"] - 1).sum())
+        rows.append({"window_origin": origin, "quantity": quantity, "cells": len(part), "drops": int(part["n"].sum()),
+                     "df": df, "pooled_sd": math.sqrt(float(((part["n"] - 1) * part["sd"] ** 2).sum()) / df)})
+    return pd.DataFrame(rows, columns=POOLED_COLUMNS)
 
 
 def _fit_and_score(train: pd.DataFrame, test: pd.DataFrame, models_config: Mapping) -> list[dict]:

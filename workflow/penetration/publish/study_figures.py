@@ -1,4 +1,8 @@
-"""The figures of a study: one levels figure for every study, and the impact-scaling figure.
+"""The figures of a study: the levels and the cells figures for every study, and the
+impact-scaling figure.
+
+cells_figure: per quantity, each cell (a combination of levels, its drops the replicates)
+against the intruder density, one line per combination of the other factors' levels.
 
 levels_figure: one row per factor, one panel per quantity (the label and the six features of
 the main window): the mean at each level with its standard error (bars) and the spread of the
@@ -67,6 +71,56 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
             ax.tick_params(labelsize=6)
     fig.supxlabel("level of the factor (row)", fontsize=8)
     return fig
+
+
+# More series than this in a cells figure are drawn alike, without a legend (e.g. 30 beds).
+MAX_LABELLED_SERIES = 10
+
+
+def cells_figure(cells: pd.DataFrame, factors: Sequence[Mapping], density_label: str, window_s: float,
+                 early_fraction, late_fraction, origin: str) -> Figure:
+    """One panel per quantity: each cell's mean against the intruder density, with its standard
+    error (bars) and its replicates' spread (+-1 sd, shaded), one line per combination of the
+    other factors' levels. factors: (label, key, title) of the factors that name a series."""
+    paper.apply_style()
+    quantities = {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction)}
+    rows = cells[cells["window_origin"] == origin]
+    density = f"{LEVEL_PREFIX}{density_label}"
+    series_columns = [f"{LEVEL_PREFIX}{f['label']}" for f in factors if f["label"] != density_label]
+    series = (list(rows.groupby(series_columns, sort=True)) if series_columns else [((), rows)])
+    labelled = len(series) <= MAX_LABELLED_SERIES
+    colours = colormaps["viridis"](np.linspace(0.0, 0.85, len(series))) if labelled else ["tab:blue"] * len(series)
+    span = float(rows[density].max() - rows[density].min()) or 1.0
+    fig = paper.new_figure(paper.FULL_WIDTH_IN * 1.35, 2.4)
+    axes = fig.subplots(1, len(QUANTITIES), squeeze=False)[0]
+    for k, ((levels, part), colour) in enumerate(zip(series, colours)):
+        levels = levels if isinstance(levels, tuple) else (levels,)
+        name = ", ".join(f"{f['label']} {tex_free_level(v, f['key'])}"
+                         for f, v in zip([f for f in factors if f["label"] != density_label], levels))
+        # Series side by side at each density, so that their bars do not hide each other.
+        shift = (k - (len(series) - 1) / 2) * 0.012 * span if labelled else 0.0
+        for ax, column in zip(axes, QUANTITIES):
+            data = part[part["quantity"] == column].sort_values(density)
+            x = data[density].to_numpy(float) + shift
+            mean, se, sd = (data[c].to_numpy(float) for c in ("mean", "se", "sd"))
+            ax.fill_between(x, mean - sd, mean + sd, color=colour, alpha=0.12, lw=0)
+            ax.errorbar(x, mean, yerr=np.nan_to_num(se), fmt="o-", ms=3, lw=1, color=colour, capsize=2,
+                        label=name if (labelled and name and column == LABEL_COLUMN) else None)
+    for ax, column in zip(axes, QUANTITIES):
+        paper.set_axis_scale(ax.yaxis, quantities[column].scale)
+        ax.set_title(f"${quantities[column].symbol}$ ({quantities[column].unit})", fontsize=8)
+        ax.tick_params(labelsize=6)
+    fig.supxlabel(rf"${DENSITY_QUANTITY.symbol}$ ({DENSITY_QUANTITY.unit})", fontsize=8)
+    if labelled and series_columns:
+        fig.legend(loc="outside upper center", ncol=min(len(series), 5), fontsize=7, frameon=False)
+    return fig
+
+
+def tex_free_level(value: float, key: str) -> str:
+    """A level as a legend shows it: lengths in mm, whole numbers in full, others as %g."""
+    if key.endswith("_m"):
+        return f"{value * MM_PER_M:g} mm"
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
 
 
 def scaling_figure(drops: pd.DataFrame, gap_column: str, fit: Mapping, stopping: pd.DataFrame,

@@ -12,9 +12,10 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
+from penetration.learning.study_comparison import CONTACT_TIME_COLUMNS
 from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
-from penetration.vocabulary import (LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, WINDOW_ORIGINS,
-                                    feature_quantities)
+from penetration.vocabulary import (LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, MS_PER_S,
+                                    WINDOW_ORIGINS, Quantity, feature_quantities)
 
 ORIGIN_MACROS = {"release": "Release", "reference_gap": "ReferenceGap"}
 PROTOCOL_TEXT = {"paper_split": "paper's split", "leave_level_out": "level left out",
@@ -52,9 +53,6 @@ def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame
     factors = [f"{tex_escape(f['label'])} (\\texttt{{{tex_escape(f['key'])}}}, "
                f"{drops[LEVEL_PREFIX + f['label']].nunique()} levels)" for f in summary["factors"]]
     m.add("StudyFactors", "; ".join(factors))
-    replicates = spec.get("replicates", {}).get("release_x_offsets_um", [0])
-    m.add("StudyReplicates", fmt_int(len(replicates)))
-    m.flag("StudyHasReplicates", len(replicates) > 1)
     for origin, macro in ORIGIN_MACROS.items():
         paper = scores[(scores["window_origin"] == origin) & (scores["protocol"] == "paper_split")]
         for model, model_macro in (("ridge", "Ridge"), ("random_forest", "Forest")):
@@ -70,6 +68,89 @@ def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame
     m.flag("StudyHasLevelSplits", bool((scores["protocol"] != "paper_split").any()))
     m.flag("StudyHasImpactScaling", "impact_scaling" in spec.get("analyses", []))
     return m
+
+
+CONTACT_QUANTITIES = {
+    "contact_time_geometric_s": Quantity(r"t_{c}^{\mathrm{geom}}", "ms", MS_PER_S),
+    "contact_time_kinematic_s": Quantity(r"t_{c}", "ms", MS_PER_S),
+}
+assert set(CONTACT_QUANTITIES) == set(CONTACT_TIME_COLUMNS)
+
+
+def _quantities(window_s: float, early_fraction, late_fraction) -> dict:
+    return {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction),
+            **CONTACT_QUANTITIES}
+
+
+def cell_macros(m: Macros, cells: pd.DataFrame, pooled: pd.DataFrame, floor: Mapping[str, float], origin: str) -> None:
+    """The cells and their replicates, for the prose: counts, the label's spread pooled within
+    the cells against the campaign's chaos floor (floor: study_comparison.chaos_floor)."""
+    label = cells[(cells["window_origin"] == origin) & (cells["quantity"] == LABEL_COLUMN)]
+    counts = label["n"].astype(int)
+    m.add("StudyCells", fmt_int(len(label)))
+    low, high = (int(counts.min()), int(counts.max())) if len(counts) else (1, 1)
+    m.add("StudyReplicates", str(high) if low == high else f"{low} to {high}")
+    m.flag("StudyHasReplicates", high > 1)
+    rows = pooled[(pooled["window_origin"] == origin) & (pooled["quantity"] == LABEL_COLUMN)]
+    row = rows.iloc[0] if len(rows) else None
+    m.add("StudyPooledLabelSdMm", fmt_mm(row["pooled_sd"], 3) if row is not None else "n/a")
+    m.add("StudyPooledCells", fmt_int(row["cells"]) if row is not None else "n/a")
+    m.add("StudyPooledDf", fmt_int(row["df"]) if row is not None else "n/a")
+    m.flag("StudyHasChaosFloor", LABEL_COLUMN in floor)
+    m.add("StudyChaosFloorMm", fmt_mm(floor[LABEL_COLUMN], 3) if LABEL_COLUMN in floor else "n/a")
+
+
+def _mean_with_se(mean: float, se: float, quantity: Quantity, decimals: int) -> str:
+    text = tex_number(mean * quantity.scale, decimals)
+    return text if se != se else f"{text}\\,$\\pm$\\,{tex_number(se * quantity.scale, decimals)}"
+
+
+def cells_table(cells: pd.DataFrame, summary: Mapping, origin: str) -> str:
+    """Rows per cell: its levels, n, d_pen mean (+- SE with replicates) and sd (mm), the mean
+    kinematic contact time (ms) and the mean v_y at T (m/s)."""
+    keys = {f["label"]: f["key"] for f in summary["factors"]}
+    rows = cells[cells["window_origin"] == origin]
+    lines = []
+    for cell, part in rows.groupby("cell", sort=False):
+        at = part.set_index("quantity")
+        label, contact, vy = at.loc[LABEL_COLUMN], at.loc["contact_time_kinematic_s"], at.loc["vy_m_s"]
+        levels = [tex_level(float(label[f"{LEVEL_PREFIX}{name}"]), key) for name, key in keys.items()]
+        lines.append(" & ".join([*levels, fmt_int(label["n"]), _mean_with_se(label["mean"], label["se"], LABEL_QUANTITY, 2),
+                                 fmt_mm(label["sd"]), fmt_ms(contact["mean"]),
+                                 tex_number(vy["mean"], 3)]) + r" \\")
+    return "\n".join(lines) + "\n"
+
+
+def cells_header(summary: Mapping) -> str:
+    """The column heads of the cells table: one per factor, then the statistics."""
+    labels = [tex_escape(f["label"]) for f in summary["factors"]]
+    return " & ".join([*labels, "$n$", r"\dpen{}", "sd", "$t_c$", "$v_y$"]) + r" \\"
+
+
+def cell_differences_table(differences: pd.DataFrame, summary: Mapping, origin: str, window_s: float,
+                           early_fraction, late_fraction) -> str:
+    """Rows per compared cell and quantity (the label only where no cell has replicates): the
+    factor's level against its reference, the cell, both means (display units), z, the sd ratio
+    and z against the chaos floor."""
+    keys = {f["label"]: f["key"] for f in summary["factors"]}
+    quantities = _quantities(window_s, early_fraction, late_fraction)
+    rows = differences[differences["window_origin"] == origin]
+    replicated = bool((rows["n"] > 1).any())
+    if not replicated:
+        rows = rows[rows["quantity"] == LABEL_COLUMN]
+    lines = []
+    # A rule after each cell's quantities, or (the label only) after each level's cells.
+    for _, part in rows.groupby(["factor", "cell" if replicated else "level"], sort=False):
+        for row in part.itertuples():
+            factor, cell = row.factor, row.cell
+            q = quantities[row.quantity]
+            lines.append(" & ".join([
+                f"{tex_escape(factor)} {tex_level(row.level, keys[factor])} vs {tex_level(row.reference_level, keys[factor])}",
+                tex_escape(cell.replace("__", " ")), f"${q.symbol}$ ({q.unit})", tex_number(row.mean * q.scale, 3),
+                tex_number(row.mean_reference * q.scale, 3), tex_number(row.z, 1), tex_number(row.sd_ratio, 2),
+                tex_number(row.z_chaos, 1)]) + r" \\")
+        lines.append(r"\midrule")
+    return "\n".join(lines[:-1]) + "\n"
 
 
 def twin_macros(m: Macros, twins: pd.DataFrame, origin: str) -> None:
