@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from penetration.learning.study_comparison import QUANTITIES
+from penetration.learning.study_comparison import QUANTITIES, TWIN_CAMPAIGNS
 from penetration.vocabulary import LABEL_COLUMN
 
 REPO = Path(__file__).resolve().parents[1]
@@ -64,6 +64,19 @@ def test_the_independent_beds_twins_reproduce_the_shipped_shared_bed_comparison(
     assert math.isclose(label["mean"], shipped["difference_mean_m"], rel_tol=1e-12)
     assert math.isclose(label["sd"], shipped["difference_sd_m"], rel_tol=1e-12)
     assert math.isclose(label["se"], shipped["difference_mean_se_m"], rel_tol=1e-12)
+
+
+def test_the_independent_beds_twin_scores_reproduce_the_shipped_model_comparison():
+    # The same repeated K-fold folds over the same 30 pairs, the campaign's hyperparameters.
+    renamed = {new: old for old, new in TWIN_CAMPAIGNS.items()}
+    for name in ("scores", "bootstrap"):
+        shipped = pd.read_csv(RESULTS / "beyond" / "independent_beds" / f"{name}.csv")
+        study = study_csv("independent_beds", f"comparison/twin_{name}.csv")
+        study = study[study["window_origin"] == "release"].assign(campaign=lambda t: t["campaign"].map(renamed))
+        merged = shipped.merge(study, on=["campaign", "model", "metric"], suffixes=("_shipped", ""), validate="one_to_one")
+        assert len(merged) == len(shipped) > 0
+        for column in ("mean", "low", "high") if name == "scores" else ("estimate", "difference", "low", "high"):
+            np.testing.assert_allclose(merged[column], merged[f"{column}_shipped"], rtol=1e-12, atol=0, err_msg=column)
 
 
 def test_the_timestep_study_reproduces_the_shipped_ensemble_statistics_and_comparison():

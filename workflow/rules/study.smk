@@ -7,6 +7,7 @@ from penetration.learning.impact_scaling import FLOOR_CLEARANCE_DIAMETERS
 from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, base_levels, factor_label
 
 STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
+STUDY_HAS_TWINS = bool(STUDY.spec.get("twins"))
 STUDY_BED_FOLDERS = sorted({p.bed_folder for p in STUDY_PLAN})
 
 
@@ -77,6 +78,30 @@ rule study_comparison:
         settings=STUDY_SETTINGS,
     script:
         "../scripts/study_comparison.py"
+
+
+rule study_twin_scores:
+    # The paper's models on the study's drops and on their twins, the same folds over the pairs.
+    input:
+        drops=rules.study_dataset.output.drops,
+        features=rules.study_dataset.output.features,
+        # The campaign's tuned hyperparameters, so that only the drops differ.
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        code=script_code("study_twin_scores"),
+    output:
+        scores=f"{STUDY_DIR}/comparison/twin_scores.csv",
+        bootstrap=f"{STUDY_DIR}/comparison/twin_bootstrap.csv",
+        ranking=f"{STUDY_DIR}/comparison/twin_ranking.csv",
+    log:
+        f"{STUDY_LOGS}/study_twin_scores.log",
+    resources:
+        **STUDY_RESOURCES,
+    params:
+        window_s=STUDY.config["features"]["main_window_s"],
+        settings=STUDY_SETTINGS,
+        random_state=STUDY.config["models"]["random_state"],
+    script:
+        "../scripts/study_twin_scores.py"
 
 
 rule study_impact_scaling:
@@ -178,6 +203,14 @@ rule tex_study:
             if STUDY_HAS_SCALING
             else {}
         ),
+        **(
+            dict(
+                twin_scores=rules.study_twin_scores.output.scores,
+                twin_bootstrap=rules.study_twin_scores.output.bootstrap,
+            )
+            if STUDY_HAS_TWINS
+            else {}
+        ),
         drops=rules.study_dataset.output.drops,
         summary=rules.study_dataset.output.summary,
         levels=rules.study_comparison.output.levels,
@@ -216,6 +249,7 @@ rule tex_study:
         window_s=STUDY.config["features"]["main_window_s"],
         features=STUDY_SETTINGS["features"],
         confidence=STUDY_SETTINGS["beyond"]["uncertainty"]["confidence"],
+        uncertainty=STUDY_SETTINGS["beyond"]["uncertainty"],
         origin=rules.study_figures.params.origin,
     script:
         "../scripts/tex_study.py"

@@ -19,6 +19,10 @@ def main(snakemake):
         macros = study_report.study_macros(p.name, p.spec, summary, read_drops(i.drops), scores, p.window_s, p.confidence)
         twins = read_csv(i.twins)
         study_report.twin_macros(macros, twins, p.origin)
+        has_twin_scores = "twin_scores" in i.keys()
+        study_report.twin_score_macros(macros, read_csv(i.twin_scores) if has_twin_scores else None,
+                                       read_csv(i.twin_bootstrap) if has_twin_scores else None, p.origin,
+                                       p.uncertainty)
         cells, differences = read_csv(i.cells), read_csv(i.cell_differences)
         study_report.cell_macros(macros, cells, read_csv(i.pooled_spread), chaos_floor(read_json(i.noise_floor)), p.origin)
         macros.add("StudyCellsHead", study_report.cells_header(summary))

@@ -20,6 +20,10 @@
   twinned factors at the base config's value), per quantity: mean, standard error, a percentile
   bootstrap interval over the pairs, the spread, and the mean against the chaos floor (a
   difference of two chaotic drops scatters by sqrt(2) chaos sd).
+- `twin_scores`: for a study with twins, the paper's models scored on the study's drops and on
+  their twins with the same repeated K-fold folds over the pairs and the campaign's tuned
+  hyperparameters (learning/bed_comparison.py, which the independent-bed campaign introduced):
+  the score difference drop minus twin over the repeats and with a paired bootstrap interval.
 
 A study's figures (publish/study_figures.py) and its report (publish/study_report.py) read these tables.
 """
@@ -32,6 +36,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from penetration.learning import bed_comparison
 from penetration.learning.models import error_scores, hyperparameter_grids, split_drop_ids, tune, window_table
 from penetration.vocabulary import DROP_COLUMNS, FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, MODEL_KEYS, WINDOW_ORIGINS
 
@@ -256,3 +261,57 @@ def paired_differences(drops: pd.DataFrame, features: pd.DataFrame, window_s: fl
                     "high": float(np.percentile(means, 100 - tail)), "sd": sd, "chaos_sd": chaos,
                     "z_chaos": float(difference.mean()) / (chaos / math.sqrt(n)) if chaos == chaos else math.nan})
     return pd.DataFrame(out, columns=TWIN_COLUMNS)
+
+
+# bed_comparison's campaigns, as a study's twin comparison names them: the twins are the
+# "shared" campaign, the study's own drops the "independent" one ("surface": their y measured
+# from their own bed's surface).
+TWIN_CAMPAIGNS = {"shared": "twin", "independent": "drop", "surface": "drop_surface",
+                  "independent-shared": "drop-twin", "surface-shared": "drop_surface-twin"}
+
+
+def _pair_frames(drops: pd.DataFrame, features: pd.DataFrame, origin: str):
+    """The study's drops with twins and those twins as two campaigns of bed_comparison, each
+    pair sharing one drop_id (the position of the study's drop among them) and one density_key
+    (the pair's), so that one twin of several drops appears once per pair."""
+    rows = features[features["window_origin"] == origin].drop(columns="window_origin")
+    keyed = drops.set_index("study_key")
+    own = drops[~drops["twin_only"].astype(bool) & drops["twin_key"].fillna("").astype(str).isin(keyed.index)]
+    frames = []
+    for side in ("own", "twin"):
+        chosen = own if side == "own" else keyed.loc[own["twin_key"]].reset_index()
+        frame = chosen.assign(pair=range(len(own)))
+        frame_features = rows.merge(frame[["drop_id", "pair"]], on="drop_id").drop(columns="drop_id")
+        frame = frame.assign(drop_id=frame["pair"], density_key=[f"pair_{k}" for k in frame["pair"]])
+        frame_features = frame_features.rename(columns={"pair": "drop_id"}).assign(
+            density_key=lambda t: [f"pair_{k}" for k in t["drop_id"]])
+        frames.append((frame.drop(columns="pair"), frame_features))
+    return frames
+
+
+def twin_scores(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, origin: str,
+                hyperparameters: Mapping[str, dict], uncertainty: Mapping, random_state: int) -> dict:
+    """Tables scores, bootstrap, ranking (bed_comparison's columns, campaigns renamed by
+    TWIN_CAMPAIGNS) of one window origin; empty tables for a study without twins or with fewer
+    pairs than K-fold splits."""
+    empty = {"scores": pd.DataFrame(columns=bed_comparison.SCORE_COLUMNS),
+             "bootstrap": pd.DataFrame(columns=bed_comparison.BOOTSTRAP_COLUMNS),
+             "ranking": pd.DataFrame(columns=bed_comparison.RANKING_COLUMNS)}
+    if "twin_key" not in drops or not drops["twin_key"].fillna("").astype(str).str.len().any():
+        return empty
+    (own, own_features), (twin, twin_features) = _pair_frames(drops, features, origin)
+    paired = bed_comparison.paired_drops(twin, own)
+    if len(paired) < int(uncertainty["kfold_splits"]):
+        return empty
+    tables = bed_comparison.campaign_tables(twin, twin_features, own, own_features, paired, window_s)
+    _, out_of_fold = bed_comparison.kfold_scores(tables, hyperparameters, int(uncertainty["kfold_repeats"]),
+                                                 int(uncertainty["kfold_splits"]), int(uncertainty["seed"]),
+                                                 random_state)
+    result = {
+        "scores": bed_comparison.score_summary(out_of_fold, float(uncertainty["confidence"])),
+        "bootstrap": bed_comparison.bootstrap_difference(out_of_fold, int(uncertainty["bootstrap_resamples"]),
+                                                         int(uncertainty["seed"]), float(uncertainty["confidence"])),
+        "ranking": bed_comparison.feature_ranking(tables, hyperparameters, random_state),
+    }
+    return {name: table.assign(campaign=table["campaign"].map(TWIN_CAMPAIGNS), window_origin=origin)
+            for name, table in result.items()}

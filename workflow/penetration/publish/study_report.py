@@ -167,6 +167,32 @@ def twin_macros(m: Macros, twins: pd.DataFrame, origin: str) -> None:
     m.flag("StudyTwinShiftClear", bool(label is not None and (label["low"] > 0 or label["high"] < 0)))
 
 
+def twin_score_macros(m: Macros, scores: pd.DataFrame | None, bootstrap: pd.DataFrame | None, origin: str,
+                      uncertainty: Mapping) -> None:
+    """The models' R^2 on the drops and on their twins (study_comparison.twin_scores), for the
+    prose; flag StudyHasTwinScores. scores, bootstrap: None for a study without twins."""
+    has = scores is not None and not scores.empty and (scores["window_origin"] == origin).any()
+    m.flag("StudyHasTwinScores", bool(has))
+    m.add("StudyTwinKfoldRepeats", fmt_int(uncertainty["kfold_repeats"]))
+    m.add("StudyTwinKfoldSplits", fmt_int(uncertainty["kfold_splits"]))
+    for model, model_macro in (("ridge", "Ridge"), ("random_forest", "Forest")):
+        values = {}
+        for campaign, macro in (("drop", "Drop"), ("twin", "Twin"), ("drop-twin", "Difference")):
+            row = scores[(scores["window_origin"] == origin) & (scores["campaign"] == campaign)
+                         & (scores["model"] == model) & (scores["metric"] == "r2")] if has else None
+            values[macro] = row.iloc[0] if has and len(row) else None
+        boot = bootstrap[(bootstrap["window_origin"] == origin) & (bootstrap["campaign"] == "drop")
+                         & (bootstrap["model"] == model) & (bootstrap["metric"] == "r2")] if has else None
+        for macro, row in values.items():
+            m.add(f"StudyTwin{model_macro}Rsq{macro}", fmt_r2(row["mean"]) if row is not None else "n/a")
+        difference = values["Difference"]
+        m.add(f"StudyTwin{model_macro}RsqDifferenceLow", fmt_r2(difference["low"]) if difference is not None else "n/a")
+        m.add(f"StudyTwin{model_macro}RsqDifferenceHigh", fmt_r2(difference["high"]) if difference is not None else "n/a")
+        found = boot is not None and len(boot)
+        m.add(f"StudyTwin{model_macro}RsqBootstrapLow", fmt_r2(boot.iloc[0]["low"]) if found else "n/a")
+        m.add(f"StudyTwin{model_macro}RsqBootstrapHigh", fmt_r2(boot.iloc[0]["high"]) if found else "n/a")
+
+
 def twins_table(twins: pd.DataFrame, origin: str, window_s: float, early_fraction, late_fraction) -> str:
     """Rows per quantity: drop minus twin, mean with its bootstrap interval, sd, chaos sd of a
     difference, z; in each quantity's display unit."""
