@@ -82,6 +82,10 @@ figures:
   dpi: 150
   schematic_density: max
 
+report:
+  # Studies whose impact-scaling section the report includes, from their shipped trees.
+  studies: [height_density]
+
 # Beyond the paper (issue 9): a physics baseline, extrapolation, uncertainty and the noise
 # floor of the chaotic drops (workflow/rules/beyond.smk). Nothing here changes the campaign,
 # its train/test split or the paper-reproduction models above.
@@ -110,7 +114,8 @@ beyond:
     # Learning-curve splits: the first repeats of the repeated K-fold (x kfold_splits folds).
     learning_curve_repeats: 2
   noise_floor:
-    # Replicate drops (workflow/tools/ensemble.py), relative to results_dir; null: none.
+    # Replicate drops, relative to results_dir (the drops of studies/timestep_convergence.yaml,
+    # which reproduces this table); null: none.
     members_csv: ensembles/timestep/members.csv
     reference_setting: timestep_s-1e-06
   independent_beds:

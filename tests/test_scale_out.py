@@ -139,6 +139,29 @@ def test_slurm_results_are_bit_identical_to_the_local_run(slurm_run, reduced_run
 
 
 @pytest.mark.slurm
+def test_a_study_runs_its_new_drops_as_slurm_jobs_with_the_same_profile(cluster, slurm_run, tmp_path):
+    """`--profile profiles/slurm --config study=<name>`: a study's drop in the store is one
+    Slurm job, on the bed of the campaign run before it, and the study's dataset follows."""
+    out, _, _ = slurm_run
+    workdir = out.parents[len(Path(load_config(REDUCED)["results_dir"]).parts) - 1]  # slurm_run's
+    gap = load_config(REDUCED)["drop"]["gap_m"]
+    study = tmp_path / "slurm_toy.yaml"
+    study.write_text(yaml.safe_dump({"description": "one higher drop", "factors": [
+        {"key": "drop.gap_m", "label": "gap", "values": [gap + 0.004]},
+        {"key": "density_kg_m3", "label": "rho", "values": [float(campaign_keys(out)[0])]}]}))
+    since = datetime.now().strftime("%Y-%m-%dT%H:%M:%S")
+    snakemake(workdir, f"{out.relative_to(workdir)}/studies/slurm_toy/dataset/drops.csv", "--profile",
+              str(workdir / "profile"), "--config", f"study={study}", env=cluster.env)
+    jobs = sacct_jobs(cluster, since)
+    rules = jobs.Comment.str.extract(r"^rule_([a-z_]+?)(?:_wildcards_.*)?$")[0]
+    assert sorted(rules) == ["parse_store_trajectory", "store_drop", "study_dataset"], jobs
+    assert set(jobs.State) == {"COMPLETED"}, jobs
+    drops = pd.read_csv(out / "studies" / "slurm_toy" / "dataset" / "drops.csv")
+    assert len(drops) == 1 and drops["drop_folder"].iloc[0].startswith("store/drops/")
+    assert (out / drops["drop_folder"].iloc[0] / "integrity.json").exists()
+
+
+@pytest.mark.slurm
 @pytest.mark.mpi
 def test_a_drop_with_two_mpi_ranks_runs_as_one_slurm_job_of_two_tasks(cluster, slurm_run, tmp_path):
     """liggghts.mpi_ranks = 2: the settle and the drop are MPI jobs of 2 tasks, and mpirun

@@ -277,3 +277,10 @@ def test_paired_differences_give_the_mean_shift_of_twins_with_a_bootstrap_interv
     assert study_comparison.paired_differences(excluded, pd.DataFrame(features), 0.05, "release", {}, 10, 1, 0.95).empty
     no_twins = pd.DataFrame(rows).assign(twin_key="")
     assert study_comparison.paired_differences(no_twins, pd.DataFrame(features), 0.05, "release", {}, 10, 1, 0.95).empty
+
+
+def test_the_campaign_report_calls_one_section_per_study_and_none_without():
+    assert "ReportStudies" not in study_report.study_sections([], "../studies")
+    lines = study_report.study_sections(["height_density"], "../studies").splitlines()
+    assert lines[1:] == ["\\ReportStudies", "\\ReportStudySection{height_density}{../studies/height_density/report/"
+                         "generated}{../studies/height_density/figures/scaling.pdf}"]

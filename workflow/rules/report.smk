@@ -96,6 +96,40 @@ rule tex_figures:
         "../scripts/tex_figures.py"
 
 
+# The studies whose impact-scaling section the report includes (config report.studies), each
+# read from its own tree when that is there (`make study NAME=<name>` writes it).
+STUDY_SECTION_FILES = (
+    "report/generated/impact_numbers.tex",
+    "report/generated/impact_table_exponents.tex",
+    "report/generated/impact_table_stopping.tex",
+    "figures/scaling.pdf",
+)
+REPORT_STUDIES = [
+    name
+    for name in config["report"]["studies"]
+    if all(os.path.exists(f"{RESULTS}/studies/{name}/{part}") for part in STUDY_SECTION_FILES)
+]
+
+
+rule tex_studies:
+    input:
+        code=script_code("tex_studies"),
+    output:
+        tex=f"{REPORT_DIR}/generated/studies.tex",
+    log:
+        f"{RESULTS}/logs/figures/tex_studies.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
+        cpus_per_task=1,
+    params:
+        studies=REPORT_STUDIES,
+        # From the report's build directory, where latexmk runs.
+        tree=os.path.relpath(f"{RESULTS}/studies", REPORT_DIR),
+    script:
+        "../scripts/tex_studies.py"
+
+
 rule report:
     input:
         source=REPORT_SOURCE,
@@ -112,6 +146,11 @@ rule report:
         figures=FIGURE_PDFS,
         # "Beyond the paper" (beyond.smk, included before this file).
         beyond_generated=BEYOND_TEX,
+        studies=rules.tex_studies.output.tex,
+        study_sections=[
+            f"{RESULTS}/studies/{name}/{part}" for name in REPORT_STUDIES for part in STUDY_SECTION_FILES
+        ],
+        study_templates=[os.path.join(REPORT_TEMPLATES, "studies", "impact_scaling.tex")],
     output:
         pdf=REPORT_PDF,
     log:

@@ -188,6 +188,18 @@ properties:
     properties:
       dpi: {type: integer, minimum: 50, maximum: 600, default: 150, description: resolution of the PNG figures (and of any rasterised part of the PDFs)}
       schematic_density: {type: [string, number], default: max, description: "drop drawn in the schematic: 'max', 'min' or a density in kg/m^3 (the campaign drop nearest to it)"}
+  report:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: what the campaign's report includes beyond the campaign
+    properties:
+      studies:
+        type: array
+        uniqueItems: true
+        default: []
+        items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+        description: "studies (studies/<name>.yaml) whose impact-scaling section the report includes, read from their trees under results_dir/studies/<name>/ (`make study NAME=<name>`); a study whose tree is not there is left out"
   beyond:
     type: object
     additionalProperties: false
@@ -253,9 +265,9 @@ properties:
         type: object
         additionalProperties: false
         default: {}
-        description: the noise floor of the chaotic drops, from replicate drops made by workflow/tools/ensemble.py outside make
+        description: "the noise floor of the chaotic drops, from replicate drops (the shipped table, which studies/noise_floor.yaml reproduces)"
         properties:
-          members_csv: {type: [string, "null"], default: ensembles/timestep/members.csv, description: "replicate drops (members.csv of workflow/tools/ensemble.py) relative to results_dir; used when the file exists; null: no noise floor"}
+          members_csv: {type: [string, "null"], default: ensembles/timestep/members.csv, description: "replicate drops, one row per drop (label, features, setting), relative to results_dir; used when the file exists; null: no noise floor"}
           reference_setting: {type: string, default: timestep_s-1e-06, description: the ensemble setting used (column 'setting')}
       independent_beds:
         type: object
