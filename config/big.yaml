@@ -120,5 +120,6 @@ beyond:
     # Learning-curve splits: the first repeats of the repeated K-fold (x kfold_splits folds).
     learning_curve_repeats: 2
   noise_floor:
-    # No replicate drops of the big bed have been run (workflow/tools/ensemble.py makes them).
+    # No replicate drops of the big bed have been run (a study with replicates makes them,
+    # e.g. studies/noise_floor.yaml with this config as the campaign's).
     members_csv: null

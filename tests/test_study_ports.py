@@ -80,7 +80,7 @@ def test_the_independent_beds_twin_scores_reproduce_the_shipped_model_comparison
 
 
 def test_the_timestep_study_reproduces_the_shipped_ensemble_statistics_and_comparison():
-    # workflow/tools/ensemble.py's tables, written with 8 significant digits.
+    # The tables of the hand-run tool the study replaced, written with 8 significant digits.
     shipped = pd.read_csv(RESULTS / "ensembles" / "timestep" / "statistics.csv")
     shipped["dt"] = shipped["setting"].str.removeprefix("timestep_s-").astype(float)
     cells = study_csv("timestep_convergence", "comparison/cells.csv")
@@ -123,7 +123,7 @@ def test_the_noise_floor_study_reproduces_the_shipped_chaos_floor():
 
 
 def test_the_calibration_study_reproduces_the_shipped_calibration_table():
-    # workflow/tools/calibrate.py's table, written with 6 significant digits; one bed per
+    # The table of the hand-run tool the study replaced, written with 6 significant digits; one bed per
     # material setting, the campaign's own for the campaign's setting.
     shipped = pd.read_csv(RESULTS / "calibration" / "calibration.csv")
     drops = study_csv("calibration", "dataset/drops.csv")

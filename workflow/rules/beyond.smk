@@ -29,7 +29,8 @@ CAMPAIGN_TRAJECTORIES = expand(rules.parse_trajectory.output.trajectory, density
 BEYOND_TEX_NAMES = ["beyond_numbers", "beyond_table_models", "beyond_table_extrapolation"]
 BEYOND_TEX = [f"{RESULTS}/report/generated/{name}.tex" for name in (*BEYOND_TEX_NAMES, *BEDS_TEX_NAMES)]
 
-# The replicate drops (workflow/tools/ensemble.py) are made outside `make`; the noise floor
+# The replicate drops (studies/noise_floor.yaml reproduces the shipped table) are made outside
+# `make`; the noise floor
 # uses them when the file exists and reports "not available" otherwise. The check runs each
 # time Snakemake starts, so a members.csv that appears later is a new input and reruns the
 # noise floor and what depends on it.

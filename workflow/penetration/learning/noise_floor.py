@@ -1,8 +1,8 @@
 """The noise floor of a chaotic campaign: the best score any model could reach.
 
 The drops are chaotic: shifting the release point by ~1 um moves d_pen by millimetres
-(penetration.learning.ensemble, workflow/tools/ensemble.py: replicate drops at a few densities, the
-release point shifted by +-0.5 and +-1 um). A model that sees only the early window cannot know
+(the replicate drops of studies/noise_floor.yaml, at a few densities, the release point shifted
+by up to 1.25 um). A model that sees only the early window cannot know
 where inside that scatter a drop ends up, so the within-density variance of the label,
 sigma^2(rho), is an error no model can remove (unless the features themselves follow the
 scatter; :func:`noise_floor` reports the within-density correlation of each feature with the
