@@ -150,7 +150,8 @@ def cell_differences(cells: pd.DataFrame, factors: Sequence[str], references: Ma
     levels), every cell against the cell with that factor at its reference level and every other
     factor (of `factors`) alike, where the study has that cell. z = |mean - mean_reference| /
     sqrt(se^2 + se_reference^2) needs replicates in both; z_chaos is the difference against the
-    chaos floor (as level_statistics)."""
+    chaos floor (as level_statistics). The cell's level_<label> columns follow."""
+    levels = [f"{LEVEL_PREFIX}{f}" for f in factors]
     rows = []
     for factor, reference in references.items():
         column = f"{LEVEL_PREFIX}{factor}"
@@ -175,8 +176,9 @@ def cell_differences(cells: pd.DataFrame, factors: Sequence[str], references: Ma
                 "mean_reference": float(ref["mean"]), "difference": difference, "z": z, "sd_ratio": ratio,
                 "means_agree": bool(z <= Z_LIMIT) if z == z else None,
                 "spreads_alike": bool(1 / SPREAD_RATIO_LIMIT <= ratio <= SPREAD_RATIO_LIMIT) if ratio == ratio else None,
-                "z_chaos": difference / (chaos * math.sqrt(1 / row["n"] + 1 / ref["n"])) if chaos else math.nan})
-    return pd.DataFrame(rows, columns=CELL_DIFFERENCE_COLUMNS)
+                "z_chaos": difference / (chaos * math.sqrt(1 / row["n"] + 1 / ref["n"])) if chaos else math.nan,
+                **{c: row[c] for c in levels}})
+    return pd.DataFrame(rows, columns=[*CELL_DIFFERENCE_COLUMNS, *levels])
 
 
 def pooled_spread(cells: pd.DataFrame) -> pd.DataFrame:
