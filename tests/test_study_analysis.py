@@ -202,7 +202,7 @@ def test_the_cells_tables_and_macros_show_the_cells_in_display_units():
     assert m.values["StudyChaosFloorMm"] == "1.500"
     differences = study_comparison.cell_differences(cells, ["dt", "rho"], {"dt": 1e-6}, {})
     lines = study_report.cell_differences_table(differences, summary, "release", 0.05, (0.6, 0.8), (0.8, 1.0)).splitlines()
-    assert lines[0].startswith("dt 2e-06 vs 1e-06 & dt\\_2e-06 rho\\_10 & $d_{\\mathrm{pen}}$ (mm) & 15.000 & 12.000 & 1.8 & 1.00")
+    assert lines[0].startswith("dt 2e-06 vs 1e-06 & rho 10 & $d_{\\mathrm{pen}}$ (mm) & 15.000 & 12.000 & 1.8 & 1.00")
     assert lines.count("\\midrule") == 1  # one rule between the two cells' quantities
 
 

@@ -75,6 +75,8 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
 
 # More series than this in a cells figure are drawn alike, without a legend (e.g. 30 beds).
 MAX_LABELLED_SERIES = 10
+# Characters of legend text (fontsize 7) across the cells figure's width.
+LEGEND_CHARACTERS = 150
 
 
 def cells_figure(cells: pd.DataFrame, factors: Sequence[Mapping], density_label: str, window_s: float,
@@ -112,15 +114,18 @@ def cells_figure(cells: pd.DataFrame, factors: Sequence[Mapping], density_label:
         ax.tick_params(labelsize=6)
     fig.supxlabel(rf"${DENSITY_QUANTITY.symbol}$ ({DENSITY_QUANTITY.unit})", fontsize=8)
     if labelled and series_columns:
-        fig.legend(loc="outside upper center", ncol=min(len(series), 5), fontsize=7, frameon=False)
+        # As many columns as the longest name leaves room for across the figure.
+        longest = max(len(label) for label in axes[0].get_legend_handles_labels()[1])
+        columns = max(1, min(len(series), LEGEND_CHARACTERS // (longest + 6)))
+        fig.legend(loc="outside upper center", ncol=columns, fontsize=7, frameon=False)
     return fig
 
 
 def tex_free_level(value: float, key: str) -> str:
-    """A level as a legend shows it: lengths in mm, whole numbers in full, others as %g."""
+    """A level as a legend shows it: lengths in mm, seeds in full, others as %g (5e+06)."""
     if key.endswith("_m"):
         return f"{value * MM_PER_M:g} mm"
-    return str(int(value)) if float(value).is_integer() else f"{value:g}"
+    return str(int(value)) if key.endswith("seed") else f"{value:g}"
 
 
 def scaling_figure(drops: pd.DataFrame, gap_column: str, fit: Mapping, stopping: pd.DataFrame,

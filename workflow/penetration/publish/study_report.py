@@ -30,10 +30,10 @@ def _camel(text: str) -> str:
 
 
 def tex_level(value: float, key: str) -> str:
-    """A level as the tables show it: gaps in mm, densities in kg/m^3, others as written."""
+    """A level as the tables show it: lengths in mm, seeds in full, others as %g (5e+06)."""
     if key.endswith("_m"):
         return f"{value * MM_PER_M:g}\\,mm"
-    return str(int(value)) if float(value).is_integer() else f"{value:g}"  # a seed in full
+    return str(int(value)) if key.endswith("seed") else f"{value:g}"
 
 
 def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame, scores: pd.DataFrame,
@@ -50,7 +50,9 @@ def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame
     m.add("StudyIncludedDrops", fmt_int(int(own["included"].sum())))
     m.add("StudyWindowMs", f"{window_s * 1e3:g}")
     m.add("StudyReferenceGapMm", f"{summary['reference_gap_m'] * MM_PER_M:g}")
-    factors = [f"{tex_escape(f['label'])} (\\texttt{{{tex_escape(f['key'])}}}, "
+    # A config key may break after its dot (simulation.drop_timestep_s is wider than a margin).
+    breakable = {f["label"]: tex_escape(f["key"]).replace(".", ".\\allowbreak ") for f in summary["factors"]}
+    factors = [f"{tex_escape(f['label'])} (\\texttt{{{breakable[f['label']]}}}, "
                f"{drops[LEVEL_PREFIX + f['label']].nunique()} levels)" for f in summary["factors"]]
     m.add("StudyFactors", "; ".join(factors))
     for origin, macro in ORIGIN_MACROS.items():
@@ -130,8 +132,8 @@ def cells_header(summary: Mapping) -> str:
 def cell_differences_table(differences: pd.DataFrame, summary: Mapping, origin: str, window_s: float,
                            early_fraction, late_fraction) -> str:
     """Rows per compared cell and quantity (the label only where no cell has replicates): the
-    factor's level against its reference, the cell, both means (display units), z, the sd ratio
-    and z against the chaos floor."""
+    factor's level against its reference, the cell (its other factors' levels), both means
+    (display units), z, the sd ratio and z against the chaos floor."""
     keys = {f["label"]: f["key"] for f in summary["factors"]}
     quantities = _quantities(window_s, early_fraction, late_fraction)
     rows = differences[differences["window_origin"] == origin]
@@ -142,11 +144,13 @@ def cell_differences_table(differences: pd.DataFrame, summary: Mapping, origin: 
     # A rule after each cell's quantities, or (the label only) after each level's cells.
     for _, part in rows.groupby(["factor", "cell" if replicated else "level"], sort=False):
         for row in part.itertuples():
-            factor, cell = row.factor, row.cell
+            factor = row.factor
             q = quantities[row.quantity]
             lines.append(" & ".join([
                 f"{tex_escape(factor)} {tex_level(row.level, keys[factor])} vs {tex_level(row.reference_level, keys[factor])}",
-                tex_escape(cell.replace("__", " ")), f"${q.symbol}$ ({q.unit})", tex_number(row.mean * q.scale, 3),
+                ", ".join(f"{tex_escape(label)} {tex_level(getattr(row, LEVEL_PREFIX + label), key)}"
+                          for label, key in keys.items() if label != factor),
+                f"${q.symbol}$ ({q.unit})", tex_number(row.mean * q.scale, 3),
                 tex_number(row.mean_reference * q.scale, 3), tex_number(row.z, 1), tex_number(row.sd_ratio, 2),
                 tex_number(row.z_chaos, 1)]) + r" \\")
         lines.append(r"\midrule")
