@@ -82,6 +82,8 @@ adopt: setup ## After a fresh clone: mark the shipped results/ as current (git d
 	@# Then each shipped study (it reads the campaign's drops and noise floor).
 	for study in studies/*.yaml; do name=$$(basename $$study .yaml); \
 	  if [ -d results/studies/$$name ]; then $(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet --config study=$$name; fi; done
+	@# The campaign's report again: it reads the sections of the studies config report.studies names.
+	$(SNAKEMAKE) --configfile $(CONFIG) --touch -j1 --quiet
 
 adopt-drops: config-file ## Link the drops the campaign SOURCE (a config) ran into the store for the study NAME, instead of running them
 	@test -n "$(NAME)" -a -n "$(SOURCE)" || { echo "make adopt-drops NAME=<study> SOURCE=<config of the campaign that ran them>" >&2; exit 2; }
