@@ -286,7 +286,8 @@ def _generated_numbers(tree) -> list[str]:
 def _defined_in_report_tex() -> set[str]:
     """Macros report/report.tex and the sections define themselves."""
     texts = [REPORT_SOURCE.read_text(), *(path.read_text() for path in REPORT_SECTIONS)]
-    return {name for text in texts for name in re.findall(r"\\newcommand\{\\([A-Za-z]+)\}", text)}
+    pattern = r"\\(?:new|provide)command\{\\([A-Za-z]+)\}|\\def\\([A-Za-z]+)"
+    return {name for text in texts for match in re.findall(pattern, text) for name in match if name}
 
 
 def test_sections_use_defined_macros_and_flags(full_tree, reduced_tree):
@@ -581,6 +582,9 @@ def _build_report(root: Path, templates: Path = REPORT_SOURCE.parent) -> Path:
     build_dir = root / "report"
     run_adapter("tex_figures", output={"tex": build_dir / "generated" / "figures.tex"},
                 log={"log": root / "logs" / "figures" / "tex_figures.log"})
+    # No study trees in the toy tree: the studies' part of the report is empty.
+    run_adapter("tex_studies", output={"tex": build_dir / "generated" / "studies.tex"},
+                log={"log": root / "logs" / "figures" / "tex_studies.log"}, params={"studies": [], "tree": "../studies"})
     shutil.copy(templates / "report.tex", build_dir / "report.tex")
     log = build_dir / "latexmk.log"
     with open(log, "w") as stream:
