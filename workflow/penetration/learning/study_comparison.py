@@ -280,8 +280,7 @@ def _pair_frames(drops: pd.DataFrame, features: pd.DataFrame, origin: str):
     keyed = drops.set_index("study_key")
     own = drops[~drops["twin_only"].astype(bool) & drops["twin_key"].fillna("").astype(str).isin(keyed.index)]
     frames = []
-    for side in ("own", "twin"):
-        chosen = own if side == "own" else keyed.loc[own["twin_key"]].reset_index()
+    for chosen in (own, keyed.loc[own["twin_key"]].reset_index()):
         frame = chosen.assign(pair=range(len(own)))
         frame_features = rows.merge(frame[["drop_id", "pair"]], on="drop_id").drop(columns="drop_id")
         frame = frame.assign(drop_id=frame["pair"], density_key=[f"pair_{k}" for k in frame["pair"]])
