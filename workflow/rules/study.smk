@@ -8,6 +8,8 @@ from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, base_levels, factor
 
 STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
 STUDY_HAS_TWINS = bool(STUDY.spec.get("twins"))
+# The factors a drop's twin takes from the base config: their levels are pairs, not compared.
+STUDY_TWIN_FACTORS = STUDY.spec.get("twins", {}).get("factors", [])
 STUDY_BED_FOLDERS = sorted({p.bed_folder for p in STUDY_PLAN})
 
 
@@ -73,7 +75,7 @@ rule study_comparison:
         references={
             label: value
             for label, value in base_levels(STUDY).items()
-            if label not in STUDY.spec.get("twins", {}).get("factors", [])
+            if label not in STUDY_TWIN_FACTORS
         },
         settings=STUDY_SETTINGS,
     script:
@@ -133,7 +135,7 @@ rule study_impact_scaling:
 STUDY_FACTOR_TITLES = [
     dict(label=f["label"], key=f["key"], title=f"{f['label']} ({f['key']})")
     for f in STUDY.spec["factors"]
-    if f["label"] not in STUDY.spec.get("twins", {}).get("factors", [])
+    if f["label"] not in STUDY_TWIN_FACTORS
 ]
 
 

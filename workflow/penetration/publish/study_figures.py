@@ -21,6 +21,7 @@ from matplotlib.figure import Figure
 from penetration.learning.impact_scaling import AMBROSO_STOP_RATIO, UEHARA_EXPONENTS, depth_and_distance
 from penetration.learning.study_comparison import QUANTITIES
 from penetration.publish import paper_figures as paper
+from penetration.publish.study_report import display_level
 from penetration.vocabulary import (DENSITY_COLUMN, DENSITY_QUANTITY, LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX,
                                     MM_PER_M, feature_quantities)
 
@@ -97,7 +98,7 @@ def cells_figure(cells: pd.DataFrame, factors: Sequence[Mapping], density_label:
     axes = fig.subplots(1, len(QUANTITIES), squeeze=False)[0]
     for k, ((levels, part), colour) in enumerate(zip(series, colours)):
         levels = levels if isinstance(levels, tuple) else (levels,)
-        name = ", ".join(f"{f['label']} {tex_free_level(v, f['key'])}"
+        name = ", ".join(f"{f['label']} {display_level(v, f['key'])}"
                          for f, v in zip([f for f in factors if f["label"] != density_label], levels))
         # Series side by side at each density, so that their bars do not hide each other.
         shift = (k - (len(series) - 1) / 2) * 0.012 * span if labelled else 0.0
@@ -119,13 +120,6 @@ def cells_figure(cells: pd.DataFrame, factors: Sequence[Mapping], density_label:
         columns = max(1, min(len(series), LEGEND_CHARACTERS // (longest + 6)))
         fig.legend(loc="outside upper center", ncol=columns, fontsize=7, frameon=False)
     return fig
-
-
-def tex_free_level(value: float, key: str) -> str:
-    """A level as a legend shows it: lengths in mm, seeds in full, others as %g (5e+06)."""
-    if key.endswith("_m"):
-        return f"{value * MM_PER_M:g} mm"
-    return str(int(value)) if key.endswith("seed") else f"{value:g}"
 
 
 def scaling_figure(drops: pd.DataFrame, gap_column: str, fit: Mapping, stopping: pd.DataFrame,

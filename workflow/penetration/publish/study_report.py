@@ -29,11 +29,17 @@ def _camel(text: str) -> str:
     return "".join(part.capitalize() for part in text.replace(".", "_").split("_") if part.isalpha())
 
 
-def tex_level(value: float, key: str) -> str:
-    """A level as the tables show it: lengths in mm, seeds in full, others as %g (5e+06)."""
+def display_level(value: float, key: str, space: str = " ") -> str:
+    """A level as tables and legends show it: lengths in mm (after `space`), seeds in full,
+    others as %g (5e+06)."""
     if key.endswith("_m"):
-        return f"{value * MM_PER_M:g}\\,mm"
+        return f"{value * MM_PER_M:g}{space}mm"
     return str(int(value)) if key.endswith("seed") else f"{value:g}"
+
+
+def tex_level(value: float, key: str) -> str:
+    """display_level with TeX's thin space before a unit."""
+    return display_level(value, key, "\\,")
 
 
 def study_macros(name: str, spec: Mapping, summary: Mapping, drops: pd.DataFrame, scores: pd.DataFrame,
@@ -200,7 +206,7 @@ def twin_score_macros(m: Macros, scores: pd.DataFrame | None, bootstrap: pd.Data
 def twins_table(twins: pd.DataFrame, origin: str, window_s: float, early_fraction, late_fraction) -> str:
     """Rows per quantity: drop minus twin, mean with its bootstrap interval, sd, chaos sd of a
     difference, z; in each quantity's display unit."""
-    quantities = {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction)}
+    quantities = _quantities(window_s, early_fraction, late_fraction)
     lines = []
     for row in twins[twins["window_origin"] == origin].itertuples():
         q = quantities[row.quantity]
