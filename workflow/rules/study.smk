@@ -73,9 +73,7 @@ rule study_comparison:
         density_factor=DENSITY_FACTOR,
         # Cells are compared with the cell at the base config's level (not for twinned factors).
         references={
-            label: value
-            for label, value in base_levels(STUDY).items()
-            if label not in STUDY_TWIN_FACTORS
+            label: value for label, value in base_levels(STUDY).items() if label not in STUDY_TWIN_FACTORS
         },
         settings=STUDY_SETTINGS,
     script:
