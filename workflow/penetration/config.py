@@ -70,12 +70,17 @@ def validate(config: dict) -> dict:
 
 
 def normalise_execution_keys(config: dict) -> None:
-    """Drop liggghts.mpi_ranks = 1 and the then unused liggghts.mpirun, in place.
+    """Drop liggghts.mpi_ranks = 1 and the then unused liggghts.mpirun, and
+    liggghts.hooke_constants = per_contact, in place.
 
-    One rank is the plain serial run: written out or absent, it must give the same simulation
-    params (Snakemake reruns a rule whose params changed), so the shipped drops stay current.
+    One rank is the plain serial run, per_contact the constants of a config without the key:
+    written out or absent, each must give the same simulation params (Snakemake reruns a rule
+    whose params changed) and digest, so the shipped drops stay current.
     """
     settings = config.get("liggghts", {})
+    # per_contact is the drops' constants when the key is absent: the same simulation.
+    if settings.get("hooke_constants") == "per_contact":
+        settings.pop("hooke_constants")
     if settings.get("mpi_ranks", 1) == 1:
         settings.pop("mpi_ranks", None)
         settings.pop("mpirun", None)

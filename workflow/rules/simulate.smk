@@ -23,6 +23,7 @@ rule settle_bed:
     input:
         deck=DECKS / "in.settle",
         common=DECKS / "common.in",
+        contact_law=DECKS / "contact_hooke.in",
         code=script_code("settle_bed"),
     output:
         restart=f"{RESULTS}/{{bed_dir}}/bed.restart",
@@ -50,6 +51,7 @@ rule drop:
         meta=drop_bed_file("bed.json"),
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
+        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
         code=script_code("drop"),
     output:
         trajectory=f"{RESULTS}/drops/rho_{{density_key}}/trajectory.txt",

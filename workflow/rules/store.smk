@@ -52,6 +52,7 @@ rule store_settle:
     input:
         deck=DECKS / "in.settle",
         common=DECKS / "common.in",
+        contact_law=DECKS / "contact_hooke.in",
         code=script_code("settle_bed"),
     output:
         restart=f"{RESULTS}/store/beds/{{bed_digest}}/bed.restart",
@@ -78,6 +79,7 @@ rule store_drop:
         meta=store_drop_bed_file("bed.json"),
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
+        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
         code=script_code("drop"),
     output:
         trajectory=f"{RESULTS}/store/drops/rho_{{density_key}}__{{drop_digest}}/trajectory.txt",

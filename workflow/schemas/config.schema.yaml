@@ -17,7 +17,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: the LIGGGHTS binary and how it is launched (serial or MPI)
+    description: the LIGGGHTS binary, how it is launched (serial or MPI) and how the drops get their contact constants
     properties:
       executable:
         type: string
@@ -34,6 +34,10 @@ properties:
         type: string
         pattern: "^[A-Za-z0-9_./-]+$"
         description: "MPI launcher used when mpi_ranks > 1 (absent: mpirun, from Debian's openmpi-bin); called as `MPIRUN -np N liggghts ...`"
+      # No schema default either: absent is per_contact, the constants of every shipped drop.
+      hooke_constants:
+        enum: [per_contact, per_type_pair]
+        description: "how the drops get their Hooke constants (kn, kt, damping); per_contact (or absent): LIGGGHTS's `hooke` derives them at every contact and step (decks/contact_hooke.in); per_type_pair: computed once with the same formulas per pair of atom types (grain size classes, intruder, walls) and looked up by `hooke/stiffness` (decks/contact_hooke_table.in, penetration/simulation/contact_table.py), the same physics 1.5x faster; trajectories then differ by round-off, which the chaos of a drop amplifies. The settle always uses per_contact"
   bed:
     type: object
     additionalProperties: false

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from penetration.simulation import dumps
+from penetration.simulation import contact_table, dumps, restart_types
 from penetration.simulation.records import DROP_OUTPUT_NAMES, write_bed_record, write_drop_record
 from penetration.simulation.steps import drop_stage, step_counts
 from penetration.runtime import (RECORD_NAME, SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv,
@@ -99,10 +99,24 @@ def size_classes_deck(bed: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+# liggghts.hooke_constants: how the Hooke contact constants reach LIGGGHTS (absent: per_contact).
+HOOKE_CONSTANTS = ("per_contact", "per_type_pair")
+# The contact law decks of the two, included by common.in.
+CONTACT_LAW_DECKS = {"per_contact": DECKS_DIR / "contact_hooke.in", "per_type_pair": DECKS_DIR / "contact_hooke_table.in"}
+
+
+def hooke_constants(config: dict) -> str:
+    """per_contact (LIGGGHTS's `hooke` derives them at every contact and step) or per_type_pair
+    (a table per pair of atom types, computed once by contact_table.py, for `hooke/stiffness`)."""
+    return config.get("liggghts", {}).get("hooke_constants", "per_contact")
+
+
 def common_variables(config: dict) -> dict[str, object]:
     mat, sim, bed = config["material"], config["simulation"], config["bed"]
     return {
         "common_file": DECKS_DIR / "common.in",
+        # The settle always derives the constants per contact (its bed has two atom types).
+        "contact_law_file": CONTACT_LAW_DECKS["per_contact"],
         "box_x": bed["box_x_m"],
         "skin": sim["neighbor_skin_m"],
         "youngs_modulus": mat["youngs_modulus_Pa"],
@@ -136,7 +150,7 @@ INTERRUPTING_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 def _terminate_raises():
     """Turn SIGTERM, SIGINT and SIGHUP into Interrupted, so that the cleanup in run_deck runs."""
     if threading.current_thread() is not threading.main_thread():
-        # Only the main thread may set handlers (calibrate.py runs drops in threads).
+        # Only the main thread may set handlers (a caller may run drops in threads).
         yield
         return
 
@@ -507,7 +521,34 @@ def drop_variables(config: dict, density_kg_m3: float, restart: Path, bed_meta: 
         "snapshot_file": outdir / "snapshots.dump",
         "snapshot_steps": counts["snapshot_steps"],
         "final_snapshot_file": outdir / "final.dump",
+        "atom_types_file": outdir / "atom_types.in",
+        "intruder_type": 2,
     }
+
+
+def write_contact_law(config: dict, density_kg_m3: float, restart: Path, grains: pd.DataFrame,
+                      workdir: Path) -> dict[str, object]:
+    """Write the drop's contact-law files into its run folder; return the -var values they need.
+
+    per_contact: the bed's restart as it is (grains 1, intruder 2). per_type_pair: a copy of the
+    restart with room for the table's atom types (restart_types.py), the grains retyped by size
+    class, and the table of this drop's intruder density.
+    """
+    workdir = Path(workdir)
+    if hooke_constants(config) == "per_contact":
+        (workdir / "atom_types.in").write_text("# Per-contact constants: the restart's own atom types.\n")
+        return {}
+    radii = size_class_radii(config["bed"])
+    types = contact_table.atom_type_count(len(radii))
+    restart_types.with_atom_types(restart, workdir / "bed.types.restart", types)
+    grain_types = contact_table.grain_types(grains["radius_m"], radii)
+    (workdir / "atom_types.in").write_text("\n".join(contact_table.grain_type_commands(grains["id"], grain_types)) + "\n")
+    (workdir / "contact_table.in").write_text(contact_table.drop_table_deck(config, radii, density_kg_m3))
+    return {"restart_file": workdir / "bed.types.restart",
+            "contact_law_file": CONTACT_LAW_DECKS["per_type_pair"],
+            "contact_table_file": workdir / "contact_table.in",
+            "intruder_type": types - 1,
+            "wall_type": types}
 
 
 def deck_command(executable: str | list[str], deck: Path, variables: dict[str, object], log_path: Path) -> list[str]:
@@ -546,7 +587,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         command, mpi_variables = launch(config)
-        variables = drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp) | mpi_variables
+        variables = (drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp)
+                     | write_contact_law(config, density_kg_m3, restart, grains, tmp) | mpi_variables)
         result = run_deck(command, DECKS_DIR / "in.drop", variables,
                           Path(log_path).resolve(), tmp)
         intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
