@@ -17,6 +17,7 @@ import yaml
 
 from penetration.simulation.steps import ConfigError, drop_stage, step_counts, steps_of  # noqa: F401  (re-exported)
 from penetration.simulation.beds import bed_count
+from penetration.simulation.identity import ABSENT_MEANS
 from penetration.vocabulary import FEATURE_COLUMNS
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
@@ -78,12 +79,21 @@ def normalise_execution_keys(config: dict) -> None:
     whose params changed) and digest, so the shipped drops stay current.
     """
     settings = config.get("liggghts", {})
-    # per_contact is the drops' constants when the key is absent: the same simulation.
-    if settings.get("hooke_constants") == "per_contact":
-        settings.pop("hooke_constants")
     if settings.get("mpi_ranks", 1) == 1:
-        settings.pop("mpi_ranks", None)
         settings.pop("mpirun", None)
+    for dotted, value in ABSENT_MEANS.items():
+        section, _, key = dotted.partition(".")
+        if config.get(section, {}).get(key, value) == value:
+            config.get(section, {}).pop(key, None)
+
+
+def config_value(config: dict, dotted: str):
+    """The value of a dotted key (section.key) of a validated config, also of a key that
+    normalise_execution_keys left out because it held the value its absence means."""
+    section, _, key = dotted.partition(".")
+    if key not in config[section] and dotted in ABSENT_MEANS:
+        return ABSENT_MEANS[dotted]
+    return config[section][key]
 
 
 def read_config_file(path: str | Path) -> dict:

@@ -31,7 +31,8 @@ import jsonschema
 import numpy as np
 import yaml
 
-from penetration.config import ConfigError, load_schema, merge_into, read_config_file, validate, workflow_config
+from penetration.config import (ConfigError, config_value, load_schema, merge_into, read_config_file, validate,
+                                workflow_config)
 from penetration.simulation import identity
 from penetration.simulation.beds import SHARED_BED_DIR
 from penetration.simulation.campaign import campaign_table, density_key
@@ -47,17 +48,21 @@ DENSITY_FACTOR = "density_kg_m3"
 # The factor whose levels are the drop heights of the impact_scaling analysis.
 HEIGHT_FACTOR = "drop.gap_m"
 # The config sections a drop's simulation reads: a factor is one of their keys.
-FACTOR_SECTIONS = ("bed", "material", "simulation", "drop")
+FACTOR_SECTIONS = ("bed", "material", "simulation", "drop", "liggghts")
 # The key of a table row's own release shifts (micrometres); no factor may take it as its label.
 REPLICATE_LABEL = "dx"
 # A drop's key: label_value parts joined by "__", then the replicate's shift if there are several.
-KEY_PATTERN = r"[a-z][a-z0-9]*_-?[0-9.e+-]+(__[a-z][a-z0-9]*_-?[0-9.e+-]+)*(__dx_-?[0-9.]+um)?"
+# A value is a number or, for a key with named choices, a name (single underscores only).
+_VALUE_PATTERN = r"(-?[0-9.e+-]+|[a-z][a-z0-9]*(_[a-z0-9]+)*)"
+KEY_PATTERN = rf"[a-z][a-z0-9]*_{_VALUE_PATTERN}(__[a-z][a-z0-9]*_{_VALUE_PATTERN})*(__dx_-?[0-9.]+um)?"
+# A level: a number, or the name of one of a key's named choices (liggghts.hooke_constants).
+Level = float | int | str
 
 
 @dataclass(frozen=True)
 class StudyDrop:
     key: str
-    levels: dict[str, float]  # factor label -> value
+    levels: dict[str, Level]  # factor label -> value
     density_kg_m3: float
     overrides: dict = field(default_factory=dict)  # nested config overrides of this drop
     release_x_offset_m: float = 0.0
@@ -79,18 +84,23 @@ def _integer_keys() -> frozenset[str]:
                      for key, spec in sub.get("properties", {}).items() if spec.get("type") == "integer")
 
 
-def level_text(value: float) -> str:
-    """A level as it appears in keys: the shortest repr that reads back as the value (0.01, 27.125)."""
+def level_text(value: Level) -> str:
+    """A level as it appears in keys: a name as it is, a number as the shortest repr that reads
+    back as the value (0.01, 27.125)."""
+    if isinstance(value, str):
+        return value
     text = repr(float(value))
     return text[:-2] if text.endswith(".0") else text
 
 
-def factor_levels(factor: dict) -> list[float]:
-    """The levels of one factor, as declared (values, linear, log or random), each rounded to
-    12 significant digits: the value simulated is the value its key shows (0.3, not
-    0.30000000000000004)."""
+def factor_levels(factor: dict) -> list[Level]:
+    """The levels of one factor, as declared (values, linear, log or random), each number
+    rounded to 12 significant digits: the value simulated is the value its key shows (0.3, not
+    0.30000000000000004). Names (the levels of a key with named choices) stay as they are."""
     if "values" in factor:
         levels = factor["values"]
+        if all(isinstance(v, str) for v in levels):
+            return list(levels)
     elif "linear" in factor:
         r = factor["linear"]
         levels = np.linspace(r["start"], r["stop"], r["count"])
@@ -101,6 +111,16 @@ def factor_levels(factor: dict) -> list[float]:
         r = factor["random"]
         levels = np.random.default_rng(r["seed"]).uniform(r["low"], r["high"], r["count"])
     return [float(f"{float(v):.12g}") for v in levels]
+
+
+def _named_choices(dotted: str, schema: dict) -> list[str]:
+    """The names a config key takes (its schema enum), or [] for a key that takes numbers."""
+    section, _, key = dotted.partition(".")
+    return list(schema["properties"].get(section, {}).get("properties", {}).get(key, {}).get("enum", []))
+
+
+def _as_level(value) -> Level:
+    return value if isinstance(value, str) else float(value)
 
 
 def _config_key_exists(dotted: str, schema: dict) -> bool:
@@ -139,6 +159,12 @@ def _check_spec(spec: dict, path: Path) -> None:
                               f"drop; a factor is a key of {', '.join(FACTOR_SECTIONS)} (others go in base)")
         if "log" in factor and min(factor["log"]["start"], factor["log"]["stop"]) <= 0:
             raise ConfigError(f"study file {path}: key 'factors.{i}.log': a log range needs start and stop > 0")
+        named = _named_choices(factor["key"], config_schema)
+        if named and set(map(type, factor_levels(factor))) != {str}:
+            raise ConfigError(f"study file {path}: key 'factors.{i}.values': '{factor['key']}' takes one of "
+                              f"{', '.join(named)}")
+        if not named and any(isinstance(v, str) for v in factor_levels(factor)):
+            raise ConfigError(f"study file {path}: key 'factors.{i}.values': '{factor['key']}' takes numbers")
         if factor["key"] in _integer_keys() and any(v != int(v) for v in factor_levels(factor)):
             raise ConfigError(f"study file {path}: key 'factors.{i}': '{factor['key']}' takes whole numbers")
         levels = [level_text(v) for v in factor_levels(factor)]
@@ -215,15 +241,10 @@ def _combinations(spec: dict) -> list[tuple[tuple, list]]:
         return [(values, shifts) for values in itertools.product(*(factor_levels(f) for f in factors))]
     combinations = []
     for row in spec["design"]["rows"]:
-        lists = [[float(v) for v in _as_list(row[f["label"]])] for f in factors]
+        lists = [[_as_level(v) for v in _as_list(row[f["label"]])] for f in factors]
         row_shifts = _as_list(row.get(REPLICATE_LABEL, shifts))
         combinations += [(values, row_shifts) for values in itertools.product(*lists)]
     return combinations
-
-
-def _config_value(config: dict, dotted: str):
-    section, _, key = dotted.partition(".")
-    return config[section][key]
 
 
 def study_drops(study: Study) -> list[StudyDrop]:
@@ -248,7 +269,7 @@ def _drops_and_twins(study: Study) -> list[tuple[StudyDrop, StudyDrop | None]]:
                   or len({float(s) for _, shifts in combinations for s in shifts}) > 1)
     pairs = []
     for values, shifts in combinations:
-        base = tuple(_config_value(config, f["key"]) if f["label"] in twinned else v for f, v in zip(factors, values))
+        base = tuple(config_value(config, f["key"]) if f["label"] in twinned else v for f, v in zip(factors, values))
         for offset_um in shifts:
             drop = _drop(factors, values, float(offset_um), replicated, config)
             twin = _drop(factors, base, float(offset_um), replicated, config) if twinned else None
@@ -271,7 +292,7 @@ def _drop(factors: list[dict], values: tuple, offset_um: float, replicated: bool
             parts.append(f"{factor['label']}_{density_key(value)}")
         else:
             # An integer key (a seed, a count) gets an int: the config and the digest see 7, not 7.0.
-            value = int(value) if factor["key"] in _integer_keys() else float(value)
+            value = int(value) if factor["key"] in _integer_keys() else _as_level(value)
             levels[factor["label"]] = value
             merge_into(overrides, _nested(factor["key"], value))
             parts.append(f"{factor['label']}_{level_text(value)}")
@@ -334,18 +355,18 @@ def factor_label(study: Study, key: str) -> str:
     return next(f["label"] for f in study.spec["factors"] if f["key"] == key)
 
 
-def base_levels(study: Study) -> dict[str, float]:
+def base_levels(study: Study) -> dict[str, Level]:
     """Factor label -> the base config's value of its key, the level other levels are compared
     with (the density has none; a null drop time step is the settle's)."""
     levels = {}
     for factor in study.spec["factors"]:
         if factor["key"] == DENSITY_FACTOR:
             continue
-        value = _config_value(study.config, factor["key"])
+        value = config_value(study.config, factor["key"])
         if factor["key"] == "simulation.drop_timestep_s" and value is None:
             value = study.config["simulation"]["timestep_s"]
         if value is not None:
-            levels[factor["label"]] = float(value)
+            levels[factor["label"]] = _as_level(value)
     return levels
 
 

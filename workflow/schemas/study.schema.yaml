@@ -12,6 +12,12 @@ $defs:
     type: array
     minItems: 1
     items: {type: number}
+  # The levels of a key with named choices (an enum of the config schema, e.g.
+  # liggghts.hooke_constants): its names.
+  name_list:
+    type: array
+    minItems: 1
+    items: {type: string, pattern: "^[a-z][a-z0-9]*(_[a-z0-9]+)*$"}
   range:
     type: object
     additionalProperties: false
@@ -51,7 +57,9 @@ properties:
           type: string
           pattern: "^[a-z][a-z0-9]*$"
           description: short name of the factor in drop keys and tables (e.g. gap, rho)
-        values: {$ref: "#/$defs/number_list", description: the levels as listed}
+        values:
+          description: the levels as listed (numbers, or the names of a key with named choices)
+          oneOf: [{$ref: "#/$defs/number_list"}, {$ref: "#/$defs/name_list"}]
         linear: {$ref: "#/$defs/range", description: count levels evenly spaced from start to stop}
         log: {$ref: "#/$defs/range", description: count levels evenly spaced in log from start to stop (both > 0)}
         random:
@@ -86,7 +94,9 @@ properties:
           additionalProperties:
             oneOf:
               - {type: number}
+              - {type: string}
               - {type: array, minItems: 1, uniqueItems: true, items: {type: number}}
+              - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
   twins:
     type: object
     additionalProperties: false

@@ -100,6 +100,24 @@ def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, or
     return table.assign(cell=table["study_key"].map(cell_key))
 
 
+def as_level(value):
+    """A factor level as a number (float), or as the name it is for a key with named choices
+    (liggghts.hooke_constants); a long table read back from CSV holds both as text."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return float(value)
+
+
+def typed_levels(frame: pd.DataFrame, columns=("level", "reference_level")) -> pd.DataFrame:
+    """The frame with its level columns as_level (numbers, names), e.g. after read_csv of a
+    table that mixes a named factor's levels with numbers."""
+    present = [c for c in columns if c in frame and frame[c].dtype == object]
+    return frame.assign(**{c: frame[c].map(as_level).astype(object) for c in present}) if present else frame
+
+
 def level_statistics(table: pd.DataFrame, factors: Sequence[str], floor: Mapping[str, float],
                      origin: str) -> pd.DataFrame:
     """Rows of LEVEL_COLUMNS for every factor, level and quantity of one window origin."""
@@ -118,7 +136,7 @@ def level_statistics(table: pd.DataFrame, factors: Sequence[str], floor: Mapping
                 chaos = floor.get(quantity)
                 z = (difference / (chaos * math.sqrt(1 / n + 1 / len(reference)))
                      if chaos and level != levels[0] else math.nan)
-                rows.append({"window_origin": origin, "factor": factor, "level": float(level), "quantity": quantity,
+                rows.append({"window_origin": origin, "factor": factor, "level": as_level(level), "quantity": quantity,
                              "n": n, "mean": float(values.mean()), "se": sd / math.sqrt(n) if n > 1 else math.nan,
                              "sd": sd, "difference": difference, "z_chaos": z})
     return pd.DataFrame(rows, columns=LEVEL_COLUMNS)
@@ -170,8 +188,8 @@ def cell_differences(cells: pd.DataFrame, factors: Sequence[str], references: Ma
             ratio = row["sd"] / ref["sd"] if ref["sd"] > 0 else math.nan
             chaos = floor.get(row["quantity"])
             rows.append({
-                "window_origin": row["window_origin"], "factor": factor, "level": float(row[column]),
-                "reference_level": float(first), "cell": row["cell"], "reference_cell": ref["cell"],
+                "window_origin": row["window_origin"], "factor": factor, "level": as_level(row[column]),
+                "reference_level": as_level(first), "cell": row["cell"], "reference_cell": ref["cell"],
                 "quantity": row["quantity"], "n": row["n"], "n_reference": int(ref["n"]), "mean": row["mean"],
                 "mean_reference": float(ref["mean"]), "difference": difference, "z": z, "sd_ratio": ratio,
                 "means_agree": bool(z <= Z_LIMIT) if z == z else None,
@@ -232,7 +250,7 @@ def model_scores(table: pd.DataFrame, factors: Sequence[str], models_config: Map
                                           ("train_on_level", table[held], table[~held])):
                 for row in _fit_and_score(train, test, models_config):
                     rows.append({"window_origin": origin, "protocol": protocol, "factor": factor,
-                                 "level": float(level), **row})
+                                 "level": as_level(level), **row})
     return pd.DataFrame(rows, columns=SCORE_COLUMNS)
 
 

@@ -19,7 +19,7 @@ from matplotlib import colormaps, ticker
 from matplotlib.figure import Figure
 
 from penetration.learning.impact_scaling import AMBROSO_STOP_RATIO, UEHARA_EXPONENTS, depth_and_distance
-from penetration.learning.study_comparison import QUANTITIES
+from penetration.learning.study_comparison import QUANTITIES, typed_levels
 from penetration.publish import paper_figures as paper
 from penetration.publish.study_report import display_level
 from penetration.vocabulary import (DENSITY_COLUMN, DENSITY_QUANTITY, LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX,
@@ -48,14 +48,16 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
     """factors: (label, key, quantity-free axis title) of the study, in key order."""
     paper.apply_style()
     quantities = {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction)}
-    rows = levels[levels["window_origin"] == origin]
+    rows = typed_levels(levels[levels["window_origin"] == origin])
     fig = paper.new_figure(paper.FULL_WIDTH_IN * 1.35, PANEL_HEIGHT_IN * len(factors) + 0.5)
     axes = fig.subplots(len(factors), len(QUANTITIES), squeeze=False)
     for i, factor in enumerate(factors):
         part = rows[rows["factor"] == factor["label"]]
         for j, column in enumerate(QUANTITIES):
             ax, data = axes[i, j], part[part["quantity"] == column].sort_values("level")
-            x = data["level"].to_numpy(float)
+            named = any(isinstance(v, str) for v in data["level"])
+            # Named levels (a key with named choices) side by side at 0, 1, ...
+            x = np.arange(len(data), dtype=float) if named else data["level"].to_numpy(float)
             mean, se, sd = (data[c].to_numpy(float) for c in ("mean", "se", "sd"))
             ax.fill_between(x, mean - sd, mean + sd, color="tab:blue", alpha=0.15, lw=0)
             ax.errorbar(x, mean, yerr=se, fmt="o-", ms=3, lw=1, color="tab:blue", capsize=2)
@@ -66,9 +68,13 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
                 ax.set_title(f"${quantities[column].symbol}$ ({quantities[column].unit})", fontsize=8)
             if j == 0:
                 ax.set_ylabel(factor["title"], fontsize=8)
-            if factor["key"].endswith("_m"):  # a length: shown in mm
+            if named:
+                ax.set_xticks(x, [display_level(v, factor["key"]) for v in data["level"]])
+                ax.set_xlim(-0.5, len(x) - 0.5)
+            elif factor["key"].endswith("_m"):  # a length: shown in mm
                 paper.set_axis_scale(ax.xaxis, MM_PER_M)
-            _level_axis(ax, x, MM_PER_M if factor["key"].endswith("_m") else 1.0)
+            if not named:
+                _level_axis(ax, x, MM_PER_M if factor["key"].endswith("_m") else 1.0)
             ax.tick_params(labelsize=6)
     fig.supxlabel("level of the factor (row)", fontsize=8)
     return fig

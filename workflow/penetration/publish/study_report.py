@@ -12,7 +12,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from penetration.learning.study_comparison import CONTACT_TIME_COLUMNS
+from penetration.learning.study_comparison import CONTACT_TIME_COLUMNS, as_level, typed_levels
 from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
 from penetration.vocabulary import (LABEL_COLUMN, LABEL_QUANTITY, LEVEL_PREFIX, MM_PER_M, MODEL_NAMES, MS_PER_S,
                                     WINDOW_ORIGINS, Quantity, feature_quantities)
@@ -29,9 +29,12 @@ def _camel(text: str) -> str:
     return "".join(part.capitalize() for part in text.replace(".", "_").split("_") if part.isalpha())
 
 
-def display_level(value: float, key: str, space: str = " ") -> str:
+def display_level(value, key: str, space: str = " ") -> str:
     """A level as tables and legends show it: lengths in mm (after `space`), seeds in full,
-    others as %g (5e+06)."""
+    others as %g (5e+06); a name (a key with named choices) with spaces for its underscores."""
+    value = as_level(value)
+    if isinstance(value, str):
+        return value.replace("_", " ")
     if key.endswith("_m"):
         return f"{value * MM_PER_M:g}{space}mm"
     return str(int(value)) if key.endswith("seed") else f"{value:g}"
@@ -122,7 +125,7 @@ def cells_table(cells: pd.DataFrame, summary: Mapping, origin: str) -> str:
     for cell, part in rows.groupby("cell", sort=False):
         at = part.set_index("quantity")
         label, contact, vy = at.loc[LABEL_COLUMN], at.loc["contact_time_kinematic_s"], at.loc["vy_m_s"]
-        levels = [tex_level(float(label[f"{LEVEL_PREFIX}{name}"]), key) for name, key in keys.items()]
+        levels = [tex_level(label[f"{LEVEL_PREFIX}{name}"], key) for name, key in keys.items()]
         lines.append(" & ".join([*levels, fmt_int(label["n"]), _mean_with_se(label["mean"], label["se"], LABEL_QUANTITY, 2),
                                  fmt_mm(label["sd"]), fmt_ms(contact["mean"]),
                                  tex_number(vy["mean"], 3)]) + r" \\")
@@ -142,7 +145,7 @@ def cell_differences_table(differences: pd.DataFrame, summary: Mapping, origin: 
     (display units), z, the sd ratio and z against the chaos floor."""
     keys = {f["label"]: f["key"] for f in summary["factors"]}
     quantities = _quantities(window_s, early_fraction, late_fraction)
-    rows = differences[differences["window_origin"] == origin]
+    rows = typed_levels(differences[differences["window_origin"] == origin])
     replicated = bool((rows["n"] > 1).any())
     if not replicated:
         rows = rows[rows["quantity"] == LABEL_COLUMN]
@@ -221,7 +224,7 @@ def levels_table(levels: pd.DataFrame, summary: Mapping, origin: str, skip=()) -
     """Rows: factor, level, n, d_pen mean +- SE and sd (mm), its z against the chaos floor,
     y and vy at T (mean +- SE); `skip`: factor labels left out (the twinned ones)."""
     keys = {f["label"]: f["key"] for f in summary["factors"] if f["label"] not in skip}
-    rows = levels[levels["window_origin"] == origin]
+    rows = typed_levels(levels[levels["window_origin"] == origin])
     lines = []
     for factor in keys:
         part = rows[rows["factor"] == factor]

@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from penetration.simulation import contact_table, dumps, restart_types
+from penetration.simulation.identity import ABSENT_MEANS
 from penetration.simulation.records import DROP_OUTPUT_NAMES, write_bed_record, write_drop_record
 from penetration.simulation.steps import drop_stage, step_counts
 from penetration.runtime import (RECORD_NAME, SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv,
@@ -99,16 +100,14 @@ def size_classes_deck(bed: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-# liggghts.hooke_constants: how the Hooke contact constants reach LIGGGHTS (absent: per_contact).
-HOOKE_CONSTANTS = ("per_contact", "per_type_pair")
-# The contact law decks of the two, included by common.in.
+# liggghts.hooke_constants -> the contact-law deck common.in includes.
 CONTACT_LAW_DECKS = {"per_contact": DECKS_DIR / "contact_hooke.in", "per_type_pair": DECKS_DIR / "contact_hooke_table.in"}
 
 
 def hooke_constants(config: dict) -> str:
     """per_contact (LIGGGHTS's `hooke` derives them at every contact and step) or per_type_pair
     (a table per pair of atom types, computed once by contact_table.py, for `hooke/stiffness`)."""
-    return config.get("liggghts", {}).get("hooke_constants", "per_contact")
+    return config.get("liggghts", {}).get("hooke_constants", ABSENT_MEANS["liggghts.hooke_constants"])
 
 
 def common_variables(config: dict) -> dict[str, object]:
