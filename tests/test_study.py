@@ -12,8 +12,10 @@ import yaml
 
 from penetration.config import ConfigError, workflow_config
 from penetration.simulation import identity
-from penetration.study import (STORE_BEDS, STORE_DROPS, StudyDrop, factor_levels, level_text, load_study, plan,
-                               study_drops, study_path)
+from penetration.learning import study_comparison
+from penetration.publish.study_report import display_level
+from penetration.study import (STORE_BEDS, STORE_DROPS, StudyDrop, base_levels, factor_levels, level_text, load_study,
+                               plan, study_drops, study_path, study_twins)
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -251,3 +253,54 @@ def test_a_twin_factor_must_be_a_factor_and_not_the_density(tmp_path):
     twinned = planned(study_file(tmp_path, factors=factors, twins={"factors": ["seed"]}))
     assert twinned["seed_20011__rho_20.000"].twin_key == f"seed_{CAMPAIGN['bed']['seed']}__rho_20.000"
     assert twinned[f"seed_{CAMPAIGN['bed']['seed']}__rho_20.000"].twin_only
+
+
+# ------------------------------------------------------------------------ named levels
+
+HOOKE = {"key": "liggghts.hooke_constants", "label": "hooke", "values": ["per_contact", "per_type_pair"]}
+
+
+def test_a_key_with_named_choices_takes_its_names_as_levels(tmp_path):
+    path = study_file(tmp_path, factors=[HOOKE, DENSITY], twins={"factors": ["hooke"]})
+    study = load_study(path)
+    drops = study_drops(study)
+    assert [d.key for d in drops] == ["hooke_per_contact__rho_20.000", "hooke_per_type_pair__rho_20.000"]
+    assert drops[1].levels == {"hooke": "per_type_pair", "rho": 20.0}
+    # The name absent from a config means is the base level, and the twin of every drop.
+    assert base_levels(study) == {"hooke": "per_contact"}
+    assert {twin.key for twin in study_twins(study).values()} == {"hooke_per_contact__rho_20.000"}
+
+
+def test_the_named_level_a_config_means_without_the_key_is_the_drop_without_the_factor(tmp_path):
+    named = planned(study_file(tmp_path, "named", factors=[HOOKE, DENSITY]))
+    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]))
+    assert named["hooke_per_contact__rho_20.000"].folder == plain["rho_20.000"].folder
+    table = named["hooke_per_type_pair__rho_20.000"]
+    assert table.folder != plain["rho_20.000"].folder and table.settings["liggghts"]["hooke_constants"] == "per_type_pair"
+    # How the drops get their constants leaves the bed as it is: both on the campaign's bed.
+    assert table.bed_folder == plain["rho_20.000"].bed_folder == "bed"
+
+
+@pytest.mark.parametrize("factor, says", [
+    ({"key": "liggghts.hooke_constants", "label": "hooke", "values": [1, 2]},
+     "key 'factors.0.values': 'liggghts.hooke_constants' takes one of per_contact, per_type_pair"),
+    ({"key": "material.friction", "label": "mu", "values": ["high"]},
+     "key 'factors.0.values': 'material.friction' takes numbers"),
+    ({"key": "liggghts.hooke_constants", "label": "hooke", "values": ["per_table"]},
+     "drop hooke_per_table__rho_20.000: invalid configuration:\n  config key 'liggghts.hooke_constants'"),
+])
+def test_a_named_level_where_a_number_belongs_or_the_reverse_is_refused(tmp_path, factor, says):
+    path = study_file(tmp_path, factors=[factor, DENSITY])
+    with pytest.raises(ConfigError) as raised:
+        load_study(path)
+    assert says in str(raised.value) and str(raised.value).startswith(f"study file {path}: ")
+
+
+def test_named_levels_read_back_from_a_mixed_table_and_show_as_words():
+    mixed = pd.DataFrame({"level": ["per_type_pair", "27.5", "5.0"], "reference_level": ["per_contact", "10.0", "45.0"]})
+    typed = study_comparison.typed_levels(mixed)
+    assert typed["level"].tolist() == ["per_type_pair", 27.5, 5.0] and typed["reference_level"].tolist()[1:] == [10.0, 45.0]
+    numeric = pd.DataFrame({"level": [0.5, 0.25]})
+    assert study_comparison.typed_levels(numeric)["level"].dtype == float
+    assert display_level("per_type_pair", "liggghts.hooke_constants") == "per type pair"
+    assert display_level("0.01", "drop.gap_m") == display_level(0.01, "drop.gap_m") == "10 mm"

@@ -19,6 +19,7 @@ from penetration.simulation.records import DROP_FILES, bed_damage, record_state
 from penetration.simulation.beds import settle_settings as settle_settings_of_bed
 from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
+from penetration.simulation.liggghts import shared_free_fall
 from penetration.config import check_consistency, normalise_execution_keys
 from penetration.simulation import identity
 from penetration.simulation.identity import canonical
@@ -91,6 +92,26 @@ if _unrecorded:
         f"the drops' own, `make records CONFIG=<this config>` records them; otherwise delete those folders to rerun them."
     )
 MAIN_WINDOW_MS = round(config["features"]["main_window_s"] * 1000)
+
+# Shared free falls (drop.shared_free_fall, rule free_fall): "<bed folder>/free_falls/<digest>"
+# under RESULTS -> the drop settings it runs with; filled for the campaign here, for a study's
+# store drops in store.smk.
+FREE_FALLS = {}
+
+
+def free_fall_record(bed_folder, settings):
+    """The integrity record of the shared free fall of drops with these settings on that bed, as
+    a one-file input list ([] for drops that fall on their own); registers it for rule free_fall."""
+    if not shared_free_fall(settings):
+        return []
+    folder = f"{bed_folder}/free_falls/{identity.digest(settings)}"
+    FREE_FALLS[folder] = settings
+    return [f"{RESULTS}/{folder}/{RECORD_NAME}"]
+
+
+CAMPAIGN_FREE_FALLS = {
+    folder: free_fall_record(folder, identity.drop_settings(config)) for folder in BED_DIRS
+}
 
 
 def bed_of_drop(wildcards):

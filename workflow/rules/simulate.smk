@@ -52,6 +52,7 @@ rule drop:
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
         contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        free_fall=lambda wildcards: CAMPAIGN_FREE_FALLS[bed_of_drop(wildcards)],
         code=script_code("drop"),
     output:
         trajectory=f"{RESULTS}/drops/rho_{{density_key}}/trajectory.txt",
@@ -72,6 +73,39 @@ rule drop:
         settings=identity.drop_settings(config),
     script:
         "../scripts/drop.py"
+
+
+rule free_fall:
+    # The intruder's fall before its first contact, run once for every drop from one bed and
+    # release point with the same settings (drop.shared_free_fall); the drops resume from it.
+    input:
+        restart=f"{RESULTS}/{{bed_folder}}/bed.restart",
+        grains=f"{RESULTS}/{{bed_folder}}/grains.csv",
+        meta=f"{RESULTS}/{{bed_folder}}/bed.json",
+        deck=DECKS / "in.drop",
+        common=DECKS / "common.in",
+        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        code=script_code("free_fall"),
+    output:
+        restart=f"{RESULTS}/{{bed_folder}}/free_falls/{{free_fall_digest}}/free_fall.restart",
+        trajectory=f"{RESULTS}/{{bed_folder}}/free_falls/{{free_fall_digest}}/trajectory.txt",
+        meta=f"{RESULTS}/{{bed_folder}}/free_falls/{{free_fall_digest}}/free_fall.json",
+        # Written last: sha256 and size of the three, checked by every drop that resumes from it.
+        integrity=f"{RESULTS}/{{bed_folder}}/free_falls/{{free_fall_digest}}/integrity.json",
+    log:
+        liggghts=f"{RESULTS}/logs/{{bed_folder}}/free_falls/{{free_fall_digest}}.log",
+        runner=f"{RESULTS}/logs/{{bed_folder}}/free_falls/{{free_fall_digest}}.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{bed_folder}}/free_falls/{{free_fall_digest}}.tsv"
+    wildcard_constraints:
+        bed_folder=f"{BED_DIR_PATTERN}|store/beds/{identity.DIGEST_PATTERN}",
+        free_fall_digest=identity.DIGEST_PATTERN,
+    resources:
+        **simulation_resources(config, "drop"),
+    params:
+        settings=lambda wildcards: FREE_FALLS[f"{wildcards.bed_folder}/free_falls/{wildcards.free_fall_digest}"],
+    script:
+        "../scripts/free_fall.py"
 
 
 rule simulations:

@@ -19,6 +19,11 @@ STORE_DROP_PLAN = {os.path.basename(p.folder): p for p in STUDY_PLAN if not p.in
 STORE_BED_SETTINGS = {
     os.path.basename(p.bed_folder): p.bed_settings for p in STUDY_PLAN if p.bed_folder != "bed"
 }
+# The shared free falls of the store's drops, registered while the workflow is parsed (a
+# cluster job parses it again and needs them for its free_fall job's params).
+STORE_FREE_FALLS = {
+    name: free_fall_record(p.bed_folder, p.settings) for name, p in STORE_DROP_PLAN.items()
+}
 
 
 def planned_store_drop(wildcards):
@@ -80,6 +85,7 @@ rule store_drop:
         deck=DECKS / "in.drop",
         common=DECKS / "common.in",
         contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        free_fall=lambda wildcards: STORE_FREE_FALLS[os.path.basename(planned_store_drop(wildcards).folder)],
         code=script_code("drop"),
     output:
         trajectory=f"{RESULTS}/store/drops/rho_{{density_key}}__{{drop_digest}}/trajectory.txt",

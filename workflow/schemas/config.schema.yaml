@@ -101,6 +101,8 @@ properties:
       max_blocks: {type: integer, minimum: 1, description: safety cap on blocks}
       snapshot_time_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: time of the mid-drop bed snapshot}
       capped_drops: {enum: [exclude, keep], default: exclude, description: whether drops that reach max_blocks enter the models}
+      # No schema default: absent is false, how every shipped drop ran.
+      shared_free_fall: {type: boolean, description: "true: the intruder's fall before its first contact is run once per bed, release point and drop settings (rule free_fall, <bed>/free_falls/<digest>/) and every drop resumes from its restart with its own density (the fall does not depend on the mass), saving ~10 % of the campaign's steps; the trajectories then differ by round-off from the first contact on; false (or absent): each drop falls on its own"}
   campaign:
     type: object
     additionalProperties: false

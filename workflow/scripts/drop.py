@@ -18,6 +18,8 @@ def main(snakemake):
             outputs={key: Path(snakemake.output[key])
                      for key in ("trajectory", "blocks", "snapshot_mid", "snapshot_final", "stop")},
             log_path=Path(snakemake.log.liggghts),
+            # The shared free fall the drop resumes from (drop.shared_free_fall), by its record.
+            free_fall_folder=Path(snakemake.input.free_fall[0]).parent if snakemake.input.free_fall else None,
         )
         log.info("rho = %s kg/m^3: %s after %d blocks (%.1f s wall)", snakemake.wildcards.density_key,
                  record["stop_reason"], record["blocks_run"], record["wall_time_s"])

@@ -114,7 +114,7 @@ def as_level(value):
 def typed_levels(frame: pd.DataFrame, columns=("level", "reference_level")) -> pd.DataFrame:
     """The frame with its level columns as_level (numbers, names), e.g. after read_csv of a
     table that mixes a named factor's levels with numbers."""
-    present = [c for c in columns if c in frame and frame[c].dtype == object]
+    present = [c for c in columns if c in frame and not pd.api.types.is_numeric_dtype(frame[c])]
     return frame.assign(**{c: frame[c].map(as_level).astype(object) for c in present}) if present else frame
 
 

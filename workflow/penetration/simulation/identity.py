@@ -13,7 +13,7 @@ import json
 SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
 # Keys that mean this value when absent: a config writes them out or leaves them out alike
 # (config.normalise_execution_keys removes them), so the shipped drops keep their params and digest.
-ABSENT_MEANS = {"liggghts.mpi_ranks": 1, "liggghts.hooke_constants": "per_contact"}
+ABSENT_MEANS = {"liggghts.mpi_ranks": 1, "liggghts.hooke_constants": "per_contact", "drop.shared_free_fall": False}
 DIGEST_LENGTH = 12
 DIGEST_PATTERN = f"[0-9a-f]{{{DIGEST_LENGTH}}}"
 

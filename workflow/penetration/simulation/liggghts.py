@@ -29,7 +29,7 @@ from penetration.simulation.identity import ABSENT_MEANS
 from penetration.simulation.records import DROP_OUTPUT_NAMES, write_bed_record, write_drop_record
 from penetration.simulation.steps import drop_stage, step_counts
 from penetration.runtime import (RECORD_NAME, SET_ASIDE_RECORD_NAME, atomic_path, check_against_record, read_csv,
-                                 write_json)
+                                 read_json, write_json, write_record)
 
 DECKS_DIR = Path(__file__).resolve().parents[3] / "decks"
 
@@ -522,16 +522,18 @@ def drop_variables(config: dict, density_kg_m3: float, restart: Path, bed_meta: 
         "final_snapshot_file": outdir / "final.dump",
         "atom_types_file": outdir / "atom_types.in",
         "intruder_type": 2,
+        "stage": 0,
     }
 
 
-def write_contact_law(config: dict, density_kg_m3: float, restart: Path, grains: pd.DataFrame,
-                      workdir: Path) -> dict[str, object]:
+def write_contact_law(config: dict, density_kg_m3: float, grains: pd.DataFrame, workdir: Path,
+                      bed_restart: Path | None) -> dict[str, object]:
     """Write the drop's contact-law files into its run folder; return the -var values they need.
 
     per_contact: the bed's restart as it is (grains 1, intruder 2). per_type_pair: a copy of the
-    restart with room for the table's atom types (restart_types.py), the grains retyped by size
-    class, and the table of this drop's intruder density.
+    bed's restart with room for the table's atom types (restart_types.py) and the grains retyped
+    by size class, and the table of this drop's intruder density. bed_restart: None when the run
+    starts from a shared free fall's restart, which has its atom types already.
     """
     workdir = Path(workdir)
     if hooke_constants(config) == "per_contact":
@@ -539,15 +541,117 @@ def write_contact_law(config: dict, density_kg_m3: float, restart: Path, grains:
         return {}
     radii = size_class_radii(config["bed"])
     types = contact_table.atom_type_count(len(radii))
-    restart_types.with_atom_types(restart, workdir / "bed.types.restart", types)
-    grain_types = contact_table.grain_types(grains["radius_m"], radii)
-    (workdir / "atom_types.in").write_text("\n".join(contact_table.grain_type_commands(grains["id"], grain_types)) + "\n")
+    variables = {"contact_law_file": CONTACT_LAW_DECKS["per_type_pair"], "contact_table_file": workdir / "contact_table.in",
+                 "intruder_type": types - 1, "wall_type": types}
     (workdir / "contact_table.in").write_text(contact_table.drop_table_deck(config, radii, density_kg_m3))
-    return {"restart_file": workdir / "bed.types.restart",
-            "contact_law_file": CONTACT_LAW_DECKS["per_type_pair"],
-            "contact_table_file": workdir / "contact_table.in",
-            "intruder_type": types - 1,
-            "wall_type": types}
+    if bed_restart is not None:
+        restart_types.with_atom_types(bed_restart, workdir / "bed.types.restart", types)
+        grain_types = contact_table.grain_types(grains["radius_m"], radii)
+        (workdir / "atom_types.in").write_text(
+            "\n".join(contact_table.grain_type_commands(grains["id"], grain_types)) + "\n")
+        variables["restart_file"] = workdir / "bed.types.restart"
+    return variables
+
+
+# The files of a shared free fall (drop.shared_free_fall), in its folder <bed>/free_falls/<digest>/.
+FREE_FALL_FILES = ("free_fall.restart", "trajectory.txt", "free_fall.json")
+# The shared free fall ends this long before the earliest first contact the bed's geometry allows,
+# so that grains that creep during the fall (~0.1 mm) cannot meet the intruder before it ends.
+FREE_FALL_MARGIN_S = 1e-3
+# Rows of the shared free fall farther than this from y0 - g t^2 / 2 mean a contact (m).
+FREE_FALL_TOLERANCE_M = 1e-9
+
+
+def shared_free_fall(config: dict) -> bool:
+    """drop.shared_free_fall: the fall before the first contact is run once per bed and release
+    point, and every drop resumes from its restart (absent: each drop falls on its own)."""
+    return bool(config["drop"].get("shared_free_fall", ABSENT_MEANS["drop.shared_free_fall"]))
+
+
+def first_contact_time_s(grains: pd.DataFrame, release_point: tuple[float, float], radius_m: float,
+                         gravity_m_s2: float) -> float:
+    """When an intruder falling straight down from release_point would first touch a grain of
+    the bed as settled (grains: x_m, y_m, radius_m)."""
+    x0, y0 = release_point
+    reach = radius_m + grains["radius_m"].to_numpy(float)
+    dx = grains["x_m"].to_numpy(float) - x0
+    below = np.abs(dx) < reach
+    if not below.any():
+        return math.inf
+    touch_y = float(np.max(grains["y_m"].to_numpy(float)[below] + np.sqrt(reach[below] ** 2 - dx[below] ** 2)))
+    return math.sqrt(2.0 * max(y0 - touch_y, 0.0) / gravity_m_s2)
+
+
+def free_fall_steps(config: dict, grains: pd.DataFrame, release_point: tuple[float, float]) -> int:
+    """The step the shared free fall ends at: the last trajectory row FREE_FALL_MARGIN_S before
+    the first contact, inside the first block and before the 50 ms snapshot; LiggghtsError if the
+    fall is too short to share."""
+    config = drop_stage(config)
+    counts, sim = step_counts(config), config["simulation"]
+    contact_s = first_contact_time_s(grains, release_point, config["drop"]["intruder_radius_m"], sim["gravity_m_s2"])
+    rows = int(min(contact_s - FREE_FALL_MARGIN_S, 1e9) / sim["output_interval_s"])
+    steps = min(rows * counts["output_steps"], counts["block_steps"], counts["snapshot_steps"] - counts["output_steps"])
+    if steps < counts["output_steps"] or config["drop"]["max_blocks"] < 2:
+        raise LiggghtsError(f"drop.shared_free_fall: the intruder meets the bed {1e3 * contact_s:.3g} ms after its "
+                            f"release, too soon to share its fall (or drop.max_blocks < 2); set it false")
+    return steps
+
+
+def free_fall_rows(trajectory: Path) -> np.ndarray:
+    """The rows (step, time, x, y, vx, vy, omega) of a raw trajectory file."""
+    return np.array([line.split() for line in Path(trajectory).read_text().splitlines()
+                     if line[:1].isdigit()], dtype=float)
+
+
+def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, folder: Path, log_path: Path) -> dict:
+    """Run the fall of the intruder up to free_fall_steps (in.drop stage 1) and write its restart,
+    its trajectory rows and free_fall.json into `folder`, then its integrity record.
+
+    The intruder has the grains' density here: until the first contact its mass does nothing,
+    and each drop resuming from the restart gives it its own (stage 2).
+    """
+    config = drop_stage(config)
+    counts, sim = step_counts(config), config["simulation"]
+    check_against_record(restart)
+    grains = read_csv(grains_csv)
+    x0, y0 = intruder_release_point(config, bed_meta)
+    check_release_point(grains, x0, y0, config["drop"]["intruder_radius_m"], config["bed"]["box_y_m"])
+    steps = free_fall_steps(config, grains, (x0, y0))
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+    clear_stale_run_folders(folder, ".free_fall-")
+    clear_records(folder)
+    density = config["bed"]["grain_density_kg_m3"]
+    with tempfile.TemporaryDirectory(prefix=".free_fall-", dir=folder) as tmp:
+        tmp = Path(tmp).resolve()
+        command, mpi_variables = launch(config)
+        variables = (drop_variables(config, density, restart, bed_meta, (x0, y0), tmp)
+                     | write_contact_law(config, density, grains, tmp, bed_restart=restart) | mpi_variables
+                     | {"stage": 1, "free_fall_steps": steps, "free_fall_restart_file": tmp / "free_fall.restart"})
+        result = run_deck(command, DECKS_DIR / "in.drop", variables, Path(log_path).resolve(), tmp)
+        _marker(result.log_text, "DROP_FREE_FALL", log_path)
+        _marker(result.log_text, "DROP_DONE", log_path)
+        rows = free_fall_rows(tmp / "trajectory.txt")
+        fall = y0 - 0.5 * sim["gravity_m_s2"] * rows[:, 1] ** 2
+        if rows[-1, 0] != steps or np.abs(rows[:, 3] - fall).max() > FREE_FALL_TOLERANCE_M:
+            raise LiggghtsError(f"the shared free fall left free fall before step {steps} (a contact?); see {log_path}")
+        # Sum of the block-mean samples (every trajectory row after t = 0) the fall contributes.
+        speed_sum = float(np.hypot(rows[1:, 4], rows[1:, 5]).sum())
+        if speed_sum / counts["samples_per_block"] < config["drop"]["stop_speed_m_s"]:
+            raise LiggghtsError(f"drop.shared_free_fall: the free fall alone does not put the first block's mean speed "
+                                f"above drop.stop_speed_m_s; set it false")
+        meta = {"steps": steps, "physical_time_s": steps * sim["timestep_s"], "intruder_x0_m": x0, "intruder_y0_m": y0,
+                "first_contact_time_s": first_contact_time_s(grains, (x0, y0), config["drop"]["intruder_radius_m"],
+                                                             sim["gravity_m_s2"]),
+                "speed_sample_sum_m_s": speed_sum, "wall_time_s": result.wall_time_s,
+                "liggghts_version": dumps.liggghts_version(result.log_text)}
+        for name in ("free_fall.restart", "trajectory.txt"):
+            with atomic_path(folder / name) as out:
+                shutil.copyfile(tmp / name, out)
+        write_json(folder / "free_fall.json", meta)
+        write_record(folder, list(FREE_FALL_FILES), {"steps": steps}, "free fall job")
+    return meta
 
 
 def deck_command(executable: str | list[str], deck: Path, variables: dict[str, object], log_path: Path) -> list[str]:
@@ -560,12 +664,14 @@ def deck_command(executable: str | list[str], deck: Path, variables: dict[str, o
 
 
 def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, bed_meta: dict,
-         outputs: dict[str, Path], log_path: Path) -> dict:
+         outputs: dict[str, Path], log_path: Path, free_fall_folder: Path | None = None) -> dict:
     """Drop the intruder of one density; write raw trajectory rows, block speeds, snapshots, stop record.
 
     outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final, in one folder under the
     names of DROP_OUTPUT_NAMES (drop_outputs), which the folder's integrity record lists. Runs
     with the drops' time step (simulation.drop_timestep_s, see steps.drop_stage).
+    free_fall_folder: the shared free fall (drop.shared_free_fall) the drop resumes from; its rows
+    become the first rows of the drop's trajectory.
     """
     if {key: Path(path) for key, path in outputs.items()} != drop_outputs(Path(outputs["stop"]).parent):
         raise ValueError(f"drop outputs {outputs} are not {DROP_OUTPUT_NAMES} in one folder")
@@ -578,6 +684,9 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     grains = read_csv(grains_csv)
     x0, y0 = intruder_release_point(config, bed_meta)
     check_release_point(grains, x0, y0, radius, config["bed"]["box_y_m"])
+    if shared_free_fall(config) != (free_fall_folder is not None):
+        raise ValueError("a drop resumes from a free fall exactly when drop.shared_free_fall is set")
+    fall = _resumable_free_fall(free_fall_folder, (x0, y0)) if free_fall_folder is not None else None
     outdir = Path(outputs["stop"]).parent
     outdir.mkdir(parents=True, exist_ok=True)
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
@@ -586,10 +695,17 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         command, mpi_variables = launch(config)
-        variables = (drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp)
-                     | write_contact_law(config, density_kg_m3, restart, grains, tmp) | mpi_variables)
-        result = run_deck(command, DECKS_DIR / "in.drop", variables,
+        variables = drop_variables(config, density_kg_m3, restart, bed_meta, (x0, y0), tmp)
+        if fall is None:
+            variables |= write_contact_law(config, density_kg_m3, grains, tmp, bed_restart=restart)
+        else:
+            variables |= write_contact_law(config, density_kg_m3, grains, tmp, bed_restart=None) | {
+                "stage": 2, "restart_file": Path(free_fall_folder).resolve() / "free_fall.restart",
+                "first_block_rest_steps": counts["block_steps"] - fall["steps"]}
+        result = run_deck(command, DECKS_DIR / "in.drop", variables | mpi_variables,
                           Path(log_path).resolve(), tmp)
+        if fall is not None:
+            _join_free_fall(Path(free_fall_folder), tmp, counts)
         intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
         stop = _marker(result.log_text, "DROP_STOP", log_path)
         _marker(result.log_text, "DROP_DONE", log_path)
@@ -620,6 +736,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             "wall_time_s": result.wall_time_s,
             "liggghts_version": dumps.liggghts_version(result.log_text),
         } | _timestep_fractions(result.log_text, config, log_path)
+        if fall is not None:
+            record["shared_free_fall_steps"] = fall["steps"]
         for key, frame in (("snapshot_mid", frames[counts["snapshot_steps"]]), ("snapshot_final", final_frame)):
             with atomic_path(outputs[key]) as out:
                 dumps.snapshot_table(frame).to_csv(out, index=False, float_format="%.9g")
@@ -631,3 +749,37 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
         # every later reader checks the outputs against.
         write_drop_record(outdir)
     return record
+
+
+def _resumable_free_fall(folder: Path, release_point: tuple[float, float]) -> dict:
+    """The free fall's record, checked: its files as recorded, its release point the drop's."""
+    folder = Path(folder)
+    for name in FREE_FALL_FILES:
+        check_against_record(folder / name)
+    meta = read_json(folder / "free_fall.json")
+    if (meta["intruder_x0_m"], meta["intruder_y0_m"]) != tuple(release_point):
+        raise LiggghtsError(f"{folder}: a free fall from ({meta['intruder_x0_m']}, {meta['intruder_y0_m']}), "
+                            f"not from the drop's release point {release_point}")
+    return meta
+
+
+def first_block_mean_speed(rows: np.ndarray, block_steps: int) -> float:
+    """The first block's mean intruder speed (m/s) from trajectory rows (free_fall_rows): the
+    samples in.drop's block average takes, every row after t = 0 up to the block's end."""
+    first = rows[(rows[:, 0] > 0) & (rows[:, 0] <= block_steps)]
+    return float(np.hypot(first[:, 4], first[:, 5]).mean())
+
+
+def _join_free_fall(folder: Path, workdir: Path, counts: dict) -> None:
+    """Make the resumed drop's files whole (in its run folder): the free fall's trajectory rows
+    before its own, and the first block's mean speed, sampled on those rows as in.drop's block
+    average samples them, before the blocks LIGGGHTS averaged."""
+    own = (workdir / "trajectory.txt").read_text().splitlines(keepends=True)
+    rows = [line for line in own if not line.startswith("#")]
+    text = (folder / "trajectory.txt").read_text() + "".join(rows)
+    (workdir / "trajectory.txt").write_text(text)
+    mean = first_block_mean_speed(free_fall_rows(workdir / "trajectory.txt"), counts["block_steps"])
+    blocks = (workdir / "blocks.txt").read_text().splitlines(keepends=True)
+    header = [line for line in blocks if line.startswith("#")]
+    (workdir / "blocks.txt").write_text("".join(header) + f"{counts['block_steps']} {mean:g}\n"
+                                        + "".join(line for line in blocks if not line.startswith("#")))
