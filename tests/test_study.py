@@ -304,3 +304,18 @@ def test_named_levels_read_back_from_a_mixed_table_and_show_as_words():
     assert study_comparison.typed_levels(numeric)["level"].dtype == float
     assert display_level("per_type_pair", "liggghts.hooke_constants") == "per type pair"
     assert display_level("0.01", "drop.gap_m") == display_level(0.01, "drop.gap_m") == "10 mm"
+
+
+def test_a_true_or_false_key_takes_true_and_false_as_levels(tmp_path):
+    fall = {"key": "drop.shared_free_fall", "label": "fall", "values": [False, True]}
+    path = study_file(tmp_path, factors=[fall, DENSITY])
+    study = load_study(path)
+    drops = study_drops(study)
+    assert [d.key for d in drops] == ["fall_false__rho_20.000", "fall_true__rho_20.000"]
+    assert drops[1].levels["fall"] is True and drops[1].overrides == {"drop": {"shared_free_fall": True}}
+    assert base_levels(study) == {"fall": False}
+    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]))
+    assert planned(path)["fall_false__rho_20.000"].folder == plain["rho_20.000"].folder
+    with pytest.raises(ConfigError, match="'drop.shared_free_fall' takes true or false"):
+        load_study(study_file(tmp_path, "bad", factors=[{**fall, "values": [0, 1]}, DENSITY]))
+    assert study_comparison.as_level("True") is True and display_level(True, "drop.shared_free_fall") == "true"

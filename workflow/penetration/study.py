@@ -55,8 +55,9 @@ REPLICATE_LABEL = "dx"
 # A value is a number or, for a key with named choices, a name (single underscores only).
 _VALUE_PATTERN = r"(-?[0-9.e+-]+|[a-z][a-z0-9]*(_[a-z0-9]+)*)"
 KEY_PATTERN = rf"[a-z][a-z0-9]*_{_VALUE_PATTERN}(__[a-z][a-z0-9]*_{_VALUE_PATTERN})*(__dx_-?[0-9.]+um)?"
-# A level: a number, or the name of one of a key's named choices (liggghts.hooke_constants).
-Level = float | int | str
+# A level: a number, the name of one of a key's named choices (liggghts.hooke_constants), or
+# true or false (drop.shared_free_fall).
+Level = float | int | str | bool
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,8 @@ def _integer_keys() -> frozenset[str]:
 def level_text(value: Level) -> str:
     """A level as it appears in keys: a name as it is, a number as the shortest repr that reads
     back as the value (0.01, 27.125)."""
+    if isinstance(value, bool):
+        return str(value).lower()
     if isinstance(value, str):
         return value
     text = repr(float(value))
@@ -99,7 +102,7 @@ def factor_levels(factor: dict) -> list[Level]:
     0.30000000000000004). Names (the levels of a key with named choices) stay as they are."""
     if "values" in factor:
         levels = factor["values"]
-        if all(isinstance(v, str) for v in levels):
+        if all(isinstance(v, (str, bool)) for v in levels):
             return list(levels)
     elif "linear" in factor:
         r = factor["linear"]
@@ -113,14 +116,16 @@ def factor_levels(factor: dict) -> list[Level]:
     return [float(f"{float(v):.12g}") for v in levels]
 
 
-def _named_choices(dotted: str, schema: dict) -> list[str]:
-    """The names a config key takes (its schema enum), or [] for a key that takes numbers."""
+def _named_choices(dotted: str, schema: dict) -> list[str] | None:
+    """The names a config key takes (its schema enum), None for a key that is true or false,
+    [] for a key that takes numbers."""
     section, _, key = dotted.partition(".")
-    return list(schema["properties"].get(section, {}).get("properties", {}).get(key, {}).get("enum", []))
+    spec = schema["properties"].get(section, {}).get("properties", {}).get(key, {})
+    return None if spec.get("type") == "boolean" else list(spec.get("enum", []))
 
 
 def _as_level(value) -> Level:
-    return value if isinstance(value, str) else float(value)
+    return value if isinstance(value, (str, bool)) else float(value)
 
 
 def _config_key_exists(dotted: str, schema: dict) -> bool:
@@ -159,12 +164,12 @@ def _check_spec(spec: dict, path: Path) -> None:
                               f"drop; a factor is a key of {', '.join(FACTOR_SECTIONS)} (others go in base)")
         if "log" in factor and min(factor["log"]["start"], factor["log"]["stop"]) <= 0:
             raise ConfigError(f"study file {path}: key 'factors.{i}.log': a log range needs start and stop > 0")
+        kinds = set(map(type, factor_levels(factor)))
         named = _named_choices(factor["key"], config_schema)
-        if named and set(map(type, factor_levels(factor))) != {str}:
-            raise ConfigError(f"study file {path}: key 'factors.{i}.values': '{factor['key']}' takes one of "
-                              f"{', '.join(named)}")
-        if not named and any(isinstance(v, str) for v in factor_levels(factor)):
-            raise ConfigError(f"study file {path}: key 'factors.{i}.values': '{factor['key']}' takes numbers")
+        takes = f"one of {', '.join(named)}" if named else "true or false" if named is None else "numbers"
+        wanted = {str} if named else {bool} if named is None else {float, int}
+        if factor["key"] != DENSITY_FACTOR and not kinds <= wanted:
+            raise ConfigError(f"study file {path}: key 'factors.{i}.values': '{factor['key']}' takes {takes}")
         if factor["key"] in _integer_keys() and any(v != int(v) for v in factor_levels(factor)):
             raise ConfigError(f"study file {path}: key 'factors.{i}': '{factor['key']}' takes whole numbers")
         levels = [level_text(v) for v in factor_levels(factor)]

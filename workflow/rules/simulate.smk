@@ -103,7 +103,9 @@ rule free_fall:
     resources:
         **simulation_resources(config, "drop"),
     params:
-        settings=lambda wildcards: FREE_FALLS[f"{wildcards.bed_folder}/free_falls/{wildcards.free_fall_digest}"],
+        settings=lambda wildcards: FREE_FALLS[
+            f"{wildcards.bed_folder}/free_falls/{wildcards.free_fall_digest}"
+        ],
     script:
         "../scripts/free_fall.py"
 

@@ -21,9 +21,7 @@ STORE_BED_SETTINGS = {
 }
 # The shared free falls of the store's drops, registered while the workflow is parsed (a
 # cluster job parses it again and needs them for its free_fall job's params).
-STORE_FREE_FALLS = {
-    name: free_fall_record(p.bed_folder, p.settings) for name, p in STORE_DROP_PLAN.items()
-}
+STORE_FREE_FALLS = {name: free_fall_record(p.bed_folder, p.settings) for name, p in STORE_DROP_PLAN.items()}
 
 
 def planned_store_drop(wildcards):

@@ -18,6 +18,11 @@ $defs:
     type: array
     minItems: 1
     items: {type: string, pattern: "^[a-z][a-z0-9]*(_[a-z0-9]+)*$"}
+  # The levels of a key that is true or false (e.g. drop.shared_free_fall).
+  boolean_list:
+    type: array
+    minItems: 1
+    items: {type: boolean}
   range:
     type: object
     additionalProperties: false
@@ -58,8 +63,8 @@ properties:
           pattern: "^[a-z][a-z0-9]*$"
           description: short name of the factor in drop keys and tables (e.g. gap, rho)
         values:
-          description: the levels as listed (numbers, or the names of a key with named choices)
-          oneOf: [{$ref: "#/$defs/number_list"}, {$ref: "#/$defs/name_list"}]
+          description: the levels as listed (numbers, the names of a key with named choices, or true and false)
+          oneOf: [{$ref: "#/$defs/number_list"}, {$ref: "#/$defs/name_list"}, {$ref: "#/$defs/boolean_list"}]
         linear: {$ref: "#/$defs/range", description: count levels evenly spaced from start to stop}
         log: {$ref: "#/$defs/range", description: count levels evenly spaced in log from start to stop (both > 0)}
         random:
@@ -95,8 +100,10 @@ properties:
             oneOf:
               - {type: number}
               - {type: string}
+              - {type: boolean}
               - {type: array, minItems: 1, uniqueItems: true, items: {type: number}}
               - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+              - {type: array, minItems: 1, uniqueItems: true, items: {type: boolean}}
   twins:
     type: object
     additionalProperties: false

@@ -8,7 +8,11 @@ the campaign run) and measures anew:
 - the reduced-bed campaign from scratch (what CI runs), with two jobs;
 - scaling: one 50 ms block of a drop (rho 45) on every settled bed given (--beds; default the
   reduced and the shipped bed) with 1 and, where liggghts.mpi_ranks exists, 2 MPI ranks:
-  LIGGGHTS's loop rate in atom-steps per second, and the projected cost of a drop.
+  LIGGGHTS's loop rate in atom-steps per second, and the projected cost of a drop;
+- paths: the drops as shipped against the fast drops (the Hooke table and the shared free
+  fall), the same drops (rho 10, 27.5, 45, the first --path-blocks blocks) run in turn on the
+  shipped bed, CPU time per step of each, and the campaign's CPU and wall time on 2 cores
+  projected for both from the shipped drops' steps (results/benchmarks/drop_costs.csv).
 The report goes to stdout and to --out (a text file to commit, with date and machine).
 
     .venv/bin/python workflow/tools/bench_campaign.py [--skip overhead postprocess reduced]
@@ -21,6 +25,7 @@ import json
 import os
 import platform
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -38,7 +43,9 @@ from penetration.config import drop_stage, load_config, load_schema  # noqa: E40
 from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-PARTS = ("overhead", "postprocess", "reduced", "scaling")
+PARTS = ("overhead", "postprocess", "reduced", "scaling", "paths")
+# The fast drops: both opt-in speed-ups of the drop stage (docs/simulation.md).
+FAST_PATH = {"liggghts": {"hooke_constants": "per_type_pair"}, "drop": {"shared_free_fall": True}}
 
 
 def machine() -> str:
@@ -116,6 +123,8 @@ def overhead(config_path: Path, results: Path, key: str) -> list[str]:
         bare.mkdir()
         variables = liggghts.drop_variables(config, float(key), results / "bed" / "bed.restart", bed,
                                             (stop["intruder_x0_m"], stop["intruder_y0_m"]), bare)
+        variables |= liggghts.write_contact_law(config, float(key), pd.read_csv(results / "bed" / "grains.csv"), bare,
+                                                bed_restart=results / "bed" / "bed.restart")
         command = liggghts.deck_command(config["liggghts"]["executable"], liggghts.DECKS_DIR / "in.drop",
                                         variables, bare / "log.liggghts")
         start = time.perf_counter()
@@ -179,6 +188,57 @@ def scaling(config_path: Path, beds: list[tuple[Path, Path]], ranks: list[int]) 
     return lines
 
 
+def _child_cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def paths(config_path: Path, results: Path, blocks: int, densities=(10.0, 27.5, 45.0)) -> list[str]:
+    """The shipped drops' path against the fast path on the same drops, one after the other."""
+    bed = results / "bed"
+    meta = read_json(bed / "bed.json")
+    costs_table = pd.read_csv(results / "benchmarks" / "drop_costs.csv", dtype={"density_key": str})
+    cpu = {"today": 0.0, "fast": 0.0}
+    steps = {"today": 0, "fast": 0}
+    with tempfile.TemporaryDirectory(prefix="bench-") as work:
+        work = Path(work)
+        fast_config = load_config(config_path, overrides=FAST_PATH)
+        fast_config["drop"]["max_blocks"] = max(blocks, 2)
+        before = _child_cpu_s()
+        fall = liggghts.free_fall(fast_config, bed / "bed.restart", bed / "grains.csv", meta, work / "fall",
+                                  work / "fall.log")
+        fall_cpu = _child_cpu_s() - before
+        for rho in densities:
+            for path in ("today", "fast"):
+                config = fast_config if path == "fast" else load_config(config_path)
+                config["drop"]["max_blocks"] = max(blocks, 2) if path == "fast" else blocks
+                before = _child_cpu_s()
+                stop = liggghts.drop(config, rho, bed / "bed.restart", bed / "grains.csv", meta,
+                                     liggghts.drop_outputs(work / f"{path}_{rho:g}"), work / f"{path}_{rho:g}.log",
+                                     free_fall_folder=work / "fall" if path == "fast" else None)
+                cpu[path] += _child_cpu_s() - before
+                # Steps LIGGGHTS ran for this drop (the fast one from the free fall's end).
+                steps[path] += stop["steps"] - stop.get("shared_free_fall_steps", 0)
+    per_step = {path: cpu[path] / steps[path] for path in cpu}
+    dt = drop_stage(load_config(config_path))["simulation"]["timestep_s"]
+    campaign_steps = int(round((costs_table["physical_time_s"] / dt).sum()))
+    drops = len(costs_table)
+    settle_cpu = float(pd.read_csv(results / "benchmarks" / "bed" / "settle.tsv", sep="\t")["cpu_time"].iloc[0])
+    today = campaign_steps * per_step["today"] + settle_cpu
+    fast = (campaign_steps - drops * fall["steps"]) * per_step["fast"] + fall_cpu + settle_cpu
+    return [
+        f"paths: the same drops (rho {', '.join(f'{r:g}' for r in densities)}; the first {blocks} blocks) as shipped "
+        f"and fast (Hooke table + shared free fall), one after the other",
+        f"  CPU per step: shipped {per_step['today'] * 1e3:.3f} ms, fast {per_step['fast'] * 1e3:.3f} ms: "
+        f"{per_step['today'] / per_step['fast']:.2f}x",
+        f"  shared free fall: {fall['steps']} steps ({fall['physical_time_s'] * 1e3:.1f} ms; first contact possible at "
+        f"{fall['first_contact_time_s'] * 1e3:.1f} ms), {fall_cpu:.0f} s CPU, once instead of in each of {drops} drops",
+        f"  campaign ({drops} drops, {campaign_steps / 1e6:.2f} M steps, settle {settle_cpu / 60:.1f} min as shipped): "
+        f"shipped path {today / 60:.0f} CPU-min ({today / 120:.0f} min on 2 cores), fast path {fast / 60:.0f} CPU-min "
+        f"({fast / 120:.0f} min on 2 cores)",
+    ]
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description="benchmark the campaign on this machine")
     parser.add_argument("--configfile", type=Path, default=Path("config.yaml"))
@@ -190,6 +250,7 @@ def main(argv=None) -> None:
     parser.add_argument("--beds", nargs="*", default=None, metavar="BED_DIR=CONFIG",
                         help="settled beds for the scaling part (default: the reduced one, if present, and the shipped one)")
     parser.add_argument("--ranks", nargs="+", type=int, default=[1, 2])
+    parser.add_argument("--path-blocks", type=int, default=2, help="blocks of each drop of the paths part")
     args = parser.parse_args(argv)
     config = load_config(args.configfile)
     results = Path(config["results_dir"])
@@ -222,6 +283,7 @@ def main(argv=None) -> None:
     else:
         beds = [(Path(b), Path(c)) for b, _, c in (item.partition("=") for item in args.beds)]
     part("scaling", lambda: scaling(args.configfile, beds, args.ranks))
+    part("paths", lambda: paths(args.configfile, results, args.path_blocks))
     lines.append(f"  load average at end: {os.getloadavg()[0]:.2f}")
     print(lines[-1])
     if args.out:

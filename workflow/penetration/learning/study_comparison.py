@@ -101,9 +101,14 @@ def study_table(drops: pd.DataFrame, features: pd.DataFrame, window_s: float, or
 
 
 def as_level(value):
-    """A factor level as a number (float), or as the name it is for a key with named choices
-    (liggghts.hooke_constants); a long table read back from CSV holds both as text."""
+    """A factor level as a number (float), as the name it is for a key with named choices
+    (liggghts.hooke_constants), or true or false; a long table read back from CSV holds all of
+    them as text."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
     if isinstance(value, str):
+        if value in ("True", "False"):  # a true-or-false level as pandas writes it
+            return value == "True"
         try:
             return float(value)
         except ValueError:

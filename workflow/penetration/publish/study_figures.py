@@ -55,7 +55,7 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
         part = rows[rows["factor"] == factor["label"]]
         for j, column in enumerate(QUANTITIES):
             ax, data = axes[i, j], part[part["quantity"] == column].sort_values("level")
-            named = any(isinstance(v, str) for v in data["level"])
+            named = any(isinstance(v, (str, bool)) for v in data["level"])
             # Named levels (a key with named choices) side by side at 0, 1, ...
             x = np.arange(len(data), dtype=float) if named else data["level"].to_numpy(float)
             mean, se, sd = (data[c].to_numpy(float) for c in ("mean", "se", "sd"))

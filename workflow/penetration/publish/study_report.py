@@ -31,8 +31,11 @@ def _camel(text: str) -> str:
 
 def display_level(value, key: str, space: str = " ") -> str:
     """A level as tables and legends show it: lengths in mm (after `space`), seeds in full,
-    others as %g (5e+06); a name (a key with named choices) with spaces for its underscores."""
+    others as %g (5e+06); a name (a key with named choices) with spaces for its underscores, a
+    true-or-false level as true or false."""
     value = as_level(value)
+    if isinstance(value, bool):
+        return str(value).lower()
     if isinstance(value, str):
         return value.replace("_", " ")
     if key.endswith("_m"):
