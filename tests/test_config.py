@@ -5,7 +5,7 @@ import pytest
 import yaml
 
 from penetration.simulation import campaign
-from penetration.config import ConfigError, load_config, step_counts, validate
+from penetration.config import ConfigError, load_config, step_counts, validate, workflow_config
 
 pytestmark = pytest.mark.unit
 
@@ -172,3 +172,10 @@ def test_an_unreadable_config_file_is_one_line_naming_it(tmp_path, text, says):
         load_config(path)
     message = str(error.value)
     assert message.startswith(f"config file {path}") and says in message and "\n" not in message
+
+
+def test_a_shared_free_fall_needs_two_blocks():
+    with pytest.raises(ConfigError, match="'drop.shared_free_fall' and 'drop.max_blocks' \\(1\\)"):
+        workflow_config({"drop": {"shared_free_fall": True, "max_blocks": 1}})
+    assert "shared_free_fall" not in workflow_config({"drop": {"shared_free_fall": False}})["drop"]
+    assert "hooke_constants" not in workflow_config({"liggghts": {"hooke_constants": "per_contact"}})["liggghts"]

@@ -19,7 +19,7 @@ from conftest import REDUCED  # noqa: E402
 
 
 def rows_of(path):
-    return liggghts.free_fall_rows(path)
+    return liggghts.raw_rows(path)
 
 
 @pytest.fixture(scope="module")

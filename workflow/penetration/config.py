@@ -215,6 +215,10 @@ def check_consistency(config: dict) -> None:
         unknown = [column for column in columns if column not in FEATURE_COLUMNS]
         _require(not unknown, f"config key 'models.subsets.{name}': {unknown} are not features "
                               f"(registered: {', '.join(FEATURE_COLUMNS)})")
+    # A drop resumed from the shared free fall ends its first block without the stop test.
+    _require(not drop.get("shared_free_fall") or drop["max_blocks"] >= 2,
+             f"config keys 'drop.shared_free_fall' and 'drop.max_blocks' ({drop['max_blocks']}): a shared free fall "
+             f"needs at least 2 blocks")
     counts = step_counts(drop_stage(config))
     _require(counts["block_steps"] % counts["output_steps"] == 0,
              "config key 'drop.block_time_s' must be a whole number of 'simulation.output_interval_s'")

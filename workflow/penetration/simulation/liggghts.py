@@ -591,14 +591,14 @@ def free_fall_steps(config: dict, grains: pd.DataFrame, release_point: tuple[flo
     contact_s = first_contact_time_s(grains, release_point, config["drop"]["intruder_radius_m"], sim["gravity_m_s2"])
     rows = int(min(contact_s - FREE_FALL_MARGIN_S, 1e9) / sim["output_interval_s"])
     steps = min(rows * counts["output_steps"], counts["block_steps"], counts["snapshot_steps"] - counts["output_steps"])
-    if steps < counts["output_steps"] or config["drop"]["max_blocks"] < 2:
-        raise LiggghtsError(f"drop.shared_free_fall: the intruder meets the bed {1e3 * contact_s:.3g} ms after its "
-                            f"release, too soon to share its fall (or drop.max_blocks < 2); set it false")
+    if steps < counts["output_steps"]:
+        raise LiggghtsError(f"config key 'drop.shared_free_fall': the intruder meets the bed {1e3 * contact_s:.3g} ms "
+                            f"after its release, too soon to share its fall; set it false")
     return steps
 
 
-def free_fall_rows(trajectory: Path) -> np.ndarray:
-    """The rows (step, time, x, y, vx, vy, omega) of a raw trajectory file."""
+def raw_rows(trajectory: Path) -> np.ndarray:
+    """The rows (step, time, x, y, vx, vy, omega) of a raw trajectory file (in.drop's)."""
     return np.array([line.split() for line in Path(trajectory).read_text().splitlines()
                      if line[:1].isdigit()], dtype=float)
 
@@ -632,15 +632,15 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
         result = run_deck(command, DECKS_DIR / "in.drop", variables, Path(log_path).resolve(), tmp)
         _marker(result.log_text, "DROP_FREE_FALL", log_path)
         _marker(result.log_text, "DROP_DONE", log_path)
-        rows = free_fall_rows(tmp / "trajectory.txt")
+        rows = raw_rows(tmp / "trajectory.txt")
         fall = y0 - 0.5 * sim["gravity_m_s2"] * rows[:, 1] ** 2
         if rows[-1, 0] != steps or np.abs(rows[:, 3] - fall).max() > FREE_FALL_TOLERANCE_M:
             raise LiggghtsError(f"the shared free fall left free fall before step {steps} (a contact?); see {log_path}")
         # Sum of the block-mean samples (every trajectory row after t = 0) the fall contributes.
         speed_sum = float(np.hypot(rows[1:, 4], rows[1:, 5]).sum())
         if speed_sum / counts["samples_per_block"] < config["drop"]["stop_speed_m_s"]:
-            raise LiggghtsError(f"drop.shared_free_fall: the free fall alone does not put the first block's mean speed "
-                                f"above drop.stop_speed_m_s; set it false")
+            raise LiggghtsError(f"config key 'drop.shared_free_fall': the free fall alone does not put the first block's "
+                                f"mean speed above drop.stop_speed_m_s, so the first block could end the drop; set it false")
         meta = {"steps": steps, "physical_time_s": steps * sim["timestep_s"], "intruder_x0_m": x0, "intruder_y0_m": y0,
                 "first_contact_time_s": first_contact_time_s(grains, (x0, y0), config["drop"]["intruder_radius_m"],
                                                              sim["gravity_m_s2"]),
@@ -764,7 +764,7 @@ def _resumable_free_fall(folder: Path, release_point: tuple[float, float]) -> di
 
 
 def first_block_mean_speed(rows: np.ndarray, block_steps: int) -> float:
-    """The first block's mean intruder speed (m/s) from trajectory rows (free_fall_rows): the
+    """The first block's mean intruder speed (m/s) from trajectory rows (raw_rows): the
     samples in.drop's block average takes, every row after t = 0 up to the block's end."""
     first = rows[(rows[:, 0] > 0) & (rows[:, 0] <= block_steps)]
     return float(np.hypot(first[:, 4], first[:, 5]).mean())
@@ -778,7 +778,7 @@ def _join_free_fall(folder: Path, workdir: Path, counts: dict) -> None:
     rows = [line for line in own if not line.startswith("#")]
     text = (folder / "trajectory.txt").read_text() + "".join(rows)
     (workdir / "trajectory.txt").write_text(text)
-    mean = first_block_mean_speed(free_fall_rows(workdir / "trajectory.txt"), counts["block_steps"])
+    mean = first_block_mean_speed(raw_rows(workdir / "trajectory.txt"), counts["block_steps"])
     blocks = (workdir / "blocks.txt").read_text().splitlines(keepends=True)
     header = [line for line in blocks if line.startswith("#")]
     (workdir / "blocks.txt").write_text("".join(header) + f"{counts['block_steps']} {mean:g}\n"
