@@ -27,3 +27,6 @@ design:
     - {hooke: per_contact, fall: false, rho: [10, 27.5, 45]}
     - {hooke: per_type_pair, fall: false, rho: [10, 27.5, 45]}
     - {hooke: per_type_pair, fall: true, rho: [10, 27.5, 45]}
+    # Ten more release shifts at 10 kg/m^3 with and without the shared fall: at ten replicates
+    # the fall's dx(50 ms) was 2.7 standard errors from the table path's.
+    - {hooke: per_type_pair, fall: [false, true], rho: 10, dx: [-2.25, -2, -1.75, -1.5, -1.25, 1.5, 1.75, 2, 2.25, 2.5]}
