@@ -11,6 +11,7 @@ factor's first level shows what a micrometre shift of the release point does to 
 """
 from __future__ import annotations
 
+import textwrap
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -43,6 +44,18 @@ def log_ticks(axis, scale: float = 1.0) -> None:
     axis.set_minor_formatter(ticker.NullFormatter())
 
 
+# Named levels are wrapped to this many characters a line under their ticks; a row title line
+# longer than ROW_TITLE_CHARACTERS at fontsize 8 would not fit its row, so it is set smaller.
+NAME_TICK_CHARACTERS = 9
+ROW_TITLE_CHARACTERS = 22
+
+
+def _row_title(title: str) -> str:
+    """A row's title, "label (config key)", on two lines: on one, a key like
+    simulation.drop_timestep_s runs past its row of panels into the next row's title."""
+    return title.replace(" (", "\n(", 1)
+
+
 def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mapping[str, float],
                   window_s: float, early_fraction, late_fraction, origin: str) -> Figure:
     """factors: (label, key, quantity-free axis title) of the study, in key order."""
@@ -67,15 +80,19 @@ def levels_figure(levels: pd.DataFrame, factors: Sequence[Mapping], floor: Mappi
             if i == 0:
                 ax.set_title(f"${quantities[column].symbol}$ ({quantities[column].unit})", fontsize=8)
             if j == 0:
-                ax.set_ylabel(factor["title"], fontsize=8)
+                title = _row_title(factor["title"])
+                longest = max(len(line) for line in title.splitlines())
+                ax.set_ylabel(title, fontsize=8 if longest <= ROW_TITLE_CHARACTERS else 6)
             if named:
-                ax.set_xticks(x, [display_level(v, factor["key"]) for v in data["level"]])
+                ax.set_xticks(x, ["\n".join(textwrap.wrap(display_level(v, factor["key"]), NAME_TICK_CHARACTERS))
+                                  for v in data["level"]])
                 ax.set_xlim(-0.5, len(x) - 0.5)
             elif factor["key"].endswith("_m"):  # a length: shown in mm
                 paper.set_axis_scale(ax.xaxis, MM_PER_M)
             if not named:
                 _level_axis(ax, x, MM_PER_M if factor["key"].endswith("_m") else 1.0)
             ax.tick_params(labelsize=6)
+    fig.align_ylabels(axes[:, 0])
     fig.supxlabel("level of the factor (row)", fontsize=8)
     return fig
 
