@@ -71,12 +71,12 @@ def validate(config: dict) -> dict:
 
 
 def normalise_execution_keys(config: dict) -> None:
-    """Drop liggghts.mpi_ranks = 1 and the then unused liggghts.mpirun, and
-    liggghts.hooke_constants = per_contact, in place.
+    """Drop, in place, the unused liggghts.mpirun of a serial run and every key of
+    identity.ABSENT_MEANS that holds the value its absence means (liggghts.mpi_ranks 1,
+    liggghts.hooke_constants per_contact, drop.shared_free_fall false).
 
-    One rank is the plain serial run, per_contact the constants of a config without the key:
-    written out or absent, each must give the same simulation params (Snakemake reruns a rule
-    whose params changed) and digest, so the shipped drops stay current.
+    Written out or absent, such a key must give the same simulation params (Snakemake reruns a
+    rule whose params changed) and digest, so the shipped drops stay current.
     """
     settings = config.get("liggghts", {})
     if settings.get("mpi_ranks", 1) == 1:
