@@ -29,7 +29,7 @@ def test_cost_summary_by_hand():
     stops = {"10.000": {"density_kg_m3": 10.0, "blocks_run": 4, "physical_time_s": 0.2, "stop_reason": "slowed",
                         "wall_time_s": 90.0},
              "40.000": {"density_kg_m3": 40.0, "blocks_run": 6, "physical_time_s": 0.3, "stop_reason": "slowed",
-                        "wall_time_s": 138.0}}
+                        "wall_time_s": 138.0, "cpu_time_s": 120.0}}
     benchmarks = {"10.000": {"job_wall_time_s": 100.0, "cpu_time_s": 95.0, "max_rss_MB": 120.0},
                   "40.000": {"job_wall_time_s": 150.0, "cpu_time_s": 140.0, "max_rss_MB": 131.0}}
     table = costs.drop_costs(stops, benchmarks)
@@ -41,6 +41,13 @@ def test_cost_summary_by_hand():
     assert totals["atom_steps_per_second"] == pytest.approx(5e7 / 228)
     assert totals["serial_total_h"] == pytest.approx(300 / 3600)
     assert list(costs.by_stop_time(table)["drops"]) == [1, 1]
+    # a drop without a CPU record leaves the CPU total unknown, not short
+    assert np.isnan(totals["drop_liggghts_cpu_time_total_s"]) and np.isnan(totals["campaign_cpu_time_min"])
+    stops["10.000"]["cpu_time_s"] = 80.0
+    timed = costs.summary(costs.drop_costs(stops, benchmarks), [{"job_wall_time_s": 50.0}], 99, 1e-6,
+                          settle_cpu_time_s=45.0, free_fall_cpu_time_s=15.0)
+    assert timed["drop_liggghts_cpu_time_total_s"] == 200.0
+    assert timed["campaign_cpu_time_min"] == pytest.approx((200 + 45 + 15) / 60)
     # independent beds: every settle counts
     two_beds = costs.summary(table, [{"job_wall_time_s": 50.0}, {"job_wall_time_s": 30.0}], 99, 1e-6)
     assert (two_beds["beds"], two_beds["settle_job_wall_time_s"]) == (2, 80.0)

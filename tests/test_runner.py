@@ -64,6 +64,18 @@ def test_an_interrupted_run_logs_the_signal_and_where_it_was(tmp_path, caplog):
     assert "interrupted by SIGHUP after DROP_BLOCK 1 of 60 t 0.05 of deck.in.sleep" in caplog.text
 
 
+def test_a_run_reports_the_cpu_time_of_the_binary_and_its_children(tmp_path):
+    """The kernel's count at exit: a stand-in that spends ~0.4 s of CPU in a child, then sleeps."""
+    deck = tmp_path / "in.burn"
+    deck.write_text("")
+    fake = tmp_path / "liggghts"
+    fake.write_text("#!/bin/sh\n" + shutil.which("python3") + " -c 'import time\nt = time.process_time()\n"
+                    "while time.process_time() - t < 0.4: pass'\nsleep 0.5\n")
+    fake.chmod(0o755)
+    result = liggghts.run_deck(str(fake), deck, {}, tmp_path / "run.log", tmp_path)
+    assert 0.4 <= result.cpu_time_s < result.wall_time_s - 0.3  # the child's CPU counts, the sleep does not
+
+
 def test_stale_run_folders_of_killed_runs_are_cleared_and_nothing_else(tmp_path):
     (tmp_path / ".drop-abc123").mkdir()
     (tmp_path / ".drop-abc123" / "trajectory.txt").write_text("partial")

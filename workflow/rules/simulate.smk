@@ -122,6 +122,12 @@ rule campaign_costs:
         benchmarks=expand(f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv", density_key=DENSITY_KEYS),
         settle_benchmarks=expand(f"{RESULTS}/benchmarks/{{bed_dir}}/settle.tsv", bed_dir=BED_DIRS),
         beds=expand(f"{RESULTS}/{{bed_dir}}/bed.json", bed_dir=BED_DIRS),
+        # The shared free falls' records, beside their integrity records (none without them).
+        free_falls=[
+            record.replace(RECORD_NAME, "free_fall.json")
+            for records in CAMPAIGN_FREE_FALLS.values()
+            for record in records
+        ],
         code=script_code("campaign_costs"),
     output:
         table=f"{RESULTS}/benchmarks/drop_costs.csv",

@@ -13,14 +13,20 @@ def main(snakemake):
         grain_counts = {read_json(p)["grain_count"] for p in i.beds}
         if len(grain_counts) != 1:
             raise ValueError(f"the beds hold different grain counts {sorted(grain_counts)}")
+        beds = [read_json(p) for p in i.beds]
+        # A bed settled before its record kept the CPU time: its LIGGGHTS wall time bounds it (one core).
+        settle_cpu = sum(bed.get("cpu_time_s", bed["wall_time_s"]) for bed in beds)
+        free_fall_cpu = sum(read_json(p)["cpu_time_s"] for p in i.free_falls)
         totals = costs.summary(table, [costs.read_benchmark(p) for p in i.settle_benchmarks], grain_counts.pop(),
-                               snakemake.params.timestep_s)
+                               snakemake.params.timestep_s, settle_cpu, free_fall_cpu)
         with atomic_path(snakemake.output.table) as tmp:
             table.to_csv(tmp, index=False, float_format="%.6g")
         write_json(snakemake.output.summary, totals)
-        log.info("%d drops on %d bed(s): %.2f h of drop jobs, mean %.0f s, overhead %.1f %% of a job",
+        log.info("%d drops on %d bed(s): %.2f h of drop jobs, mean %.0f s, overhead %.1f %% of a job; "
+                 "CPU: %.1f min (drops, free falls and settles)",
                  totals["drops"], totals["beds"], totals["drop_job_wall_time_total_s"] / 3600,
-                 totals["drop_job_wall_time_mean_s"], 100 * totals["drop_overhead_fraction"])
+                 totals["drop_job_wall_time_mean_s"], 100 * totals["drop_overhead_fraction"],
+                 totals["campaign_cpu_time_min"])
 
 
 if __name__ == "__main__":

@@ -4,7 +4,9 @@ Sources, both written by the simulation rules:
 - Snakemake's `benchmark:` file of each job (TSV: s, h:m:s, max_rss, ..., cpu_time): the job's
   wall time (s) including Python start-up and parsing, its peak memory (MB) and CPU time (s);
 - the stop record of each drop: blocks run, physical time simulated (s), LIGGGHTS's own wall
-  time (s, from start to exit of the binary).
+  time (s, from start to exit of the binary) and, for drops run since 2026-12-21, its CPU time
+  (s, user + system, from the kernel when the binary exited). Snakemake's `cpu_time` samples
+  every 30 s and misses the last interval of a job, so it reads low for short jobs.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ from penetration.runtime import MalformedFileError
 
 BENCHMARK_COLUMNS = {"s": "job_wall_time_s", "max_rss": "max_rss_MB", "cpu_time": "cpu_time_s"}
 COST_COLUMNS = ["density_key", "density_kg_m3", "blocks_run", "physical_time_s", "stop_reason",
-                "liggghts_wall_time_s", "job_wall_time_s", "cpu_time_s", "max_rss_MB"]
+                "liggghts_wall_time_s", "liggghts_cpu_time_s", "job_wall_time_s", "cpu_time_s", "max_rss_MB"]
 
 
 def read_benchmark(path) -> dict[str, float]:
@@ -49,6 +51,7 @@ def drop_costs(stops: dict[str, dict], benchmarks: dict[str, dict]) -> pd.DataFr
             "physical_time_s": stop["physical_time_s"],
             "stop_reason": stop["stop_reason"],
             "liggghts_wall_time_s": stop["wall_time_s"],
+            "liggghts_cpu_time_s": stop.get("cpu_time_s", math.nan),  # absent in older records
             **benchmarks[key],
         })
     return pd.DataFrame(rows, columns=COST_COLUMNS).sort_values("density_kg_m3", ignore_index=True)
@@ -67,10 +70,12 @@ def by_stop_time(costs: pd.DataFrame) -> pd.DataFrame:
 
 
 def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grain_count: int,
-            timestep_s: float) -> dict:
+            timestep_s: float, settle_cpu_time_s: float = math.nan, free_fall_cpu_time_s: float = 0.0) -> dict:
     """Totals a user plans with: job times, simulated time, cost per simulated second and per atom-step.
 
     settle_benchmarks: one per settled bed (one for the paper's shared bed); their times add up.
+    settle_cpu_time_s, free_fall_cpu_time_s: LIGGGHTS's CPU time (s) of the settles and of the
+    shared free falls; with the drops' they make the campaign's CPU time (NaN if any is unknown).
     """
     settle = float(sum(b["job_wall_time_s"] for b in settle_benchmarks))
     total_job = float(costs["job_wall_time_s"].sum())
@@ -93,6 +98,12 @@ def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grai
         "atom_steps_per_second": atom_steps / total_liggghts if total_liggghts else math.nan,
         "max_rss_MB": float(np.nanmax(costs["max_rss_MB"].to_numpy())),
         "serial_total_h": (settle + total_job) / 3600,
+        # sum() would skip a drop without a CPU record; a total that misses drops is no total.
+        "drop_liggghts_cpu_time_total_s": float(costs["liggghts_cpu_time_s"].to_numpy().sum()),
+        "free_fall_cpu_time_s": float(free_fall_cpu_time_s),
+        "settle_cpu_time_s": float(settle_cpu_time_s),
+        "campaign_cpu_time_min": float(costs["liggghts_cpu_time_s"].to_numpy().sum() + free_fall_cpu_time_s
+                                       + settle_cpu_time_s) / 60,
     }
 
 

@@ -135,6 +135,9 @@ def common_variables(config: dict) -> dict[str, object]:
 class RunResult:
     log_text: str
     wall_time_s: float
+    # LIGGGHTS's CPU time, user + system, from the kernel when the binary exited (with mpirun:
+    # of all its ranks). Snakemake's benchmark samples CPU every 30 s and misses the last interval.
+    cpu_time_s: float
 
 
 class Interrupted(BaseException):
@@ -175,16 +178,22 @@ _PROGRESS_MARKERS = ("SETTLE_CHECK", "SETTLE_STAGE", "DROP_BLOCK", "DROP_STOP")
 
 
 def _wait_reporting_progress(process: subprocess.Popen, log_path: Path, start: float,
-                             poll_s: float = 1.0) -> int:
+                             poll_s: float = 0.2) -> int:
     """Wait for LIGGGHTS; echo each progress line of its log, with the wall time, to our logger."""
     logger = logging.getLogger("penetration")
     offset = 0
     process.last_progress = "before its first block"
+    process.cpu_time_s = math.nan
     while True:
-        try:
-            returncode = process.wait(timeout=poll_s)
-        except subprocess.TimeoutExpired:
-            returncode = None
+        # wait4 rather than Popen.wait: it also returns the child's CPU time (with its reaped
+        # children, the ranks under mpirun); Popen then knows the return code and waits no more.
+        pid, status, usage = os.wait4(process.pid, os.WNOHANG)
+        if pid:
+            process.returncode = os.waitstatus_to_exitcode(status)
+            process.cpu_time_s = usage.ru_utime + usage.ru_stime
+        else:
+            time.sleep(poll_s)
+        returncode = process.returncode
         if log_path.exists():
             with open(log_path, errors="replace") as stream:
                 stream.seek(offset)
@@ -310,7 +319,7 @@ def run_deck(executable: str | list[str], deck: Path, variables: dict[str, objec
         detail = error or _last_message(screen_text)
         raise LiggghtsError(f"LIGGGHTS failed on {deck.name} (exit code {returncode}): {detail}; see {log_path}"
                             f"{disk_hint(log_path.parent)}")
-    return RunResult(log_text=log_text, wall_time_s=wall)
+    return RunResult(log_text=log_text, wall_time_s=wall, cpu_time_s=process.cpu_time_s)
 
 
 # Below this much free space a LIGGGHTS run that ended early most likely ran out of disk.
@@ -450,6 +459,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "physical_time_s": int(done["step"]) * config["simulation"]["timestep_s"],
             "max_grain_speed_m_s": float(speeds.max()),
             "wall_time_s": result.wall_time_s,
+            "cpu_time_s": result.cpu_time_s,
             "liggghts_version": dumps.liggghts_version(result.log_text),
             "box_x_m": bed["box_x_m"],
             "box_y_m": bed["box_y_m"],
@@ -644,7 +654,7 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
         meta = {"steps": steps, "physical_time_s": steps * sim["timestep_s"], "intruder_x0_m": x0, "intruder_y0_m": y0,
                 "first_contact_time_s": first_contact_time_s(grains, (x0, y0), config["drop"]["intruder_radius_m"],
                                                              sim["gravity_m_s2"]),
-                "speed_sample_sum_m_s": speed_sum, "wall_time_s": result.wall_time_s,
+                "speed_sample_sum_m_s": speed_sum, "wall_time_s": result.wall_time_s, "cpu_time_s": result.cpu_time_s,
                 "liggghts_version": dumps.liggghts_version(result.log_text)}
         for name in ("free_fall.restart", "trajectory.txt"):
             with atomic_path(folder / name) as out:
@@ -734,6 +744,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             "physical_time_s": blocks * counts["block_steps"] * config["simulation"]["timestep_s"],
             "timestep_s": config["simulation"]["timestep_s"],
             "wall_time_s": result.wall_time_s,
+            "cpu_time_s": result.cpu_time_s,
             "liggghts_version": dumps.liggghts_version(result.log_text),
         } | _timestep_fractions(result.log_text, config, log_path)
         if fall is not None:
