@@ -48,6 +48,9 @@ def test_cost_summary_by_hand():
                           settle_cpu_time_s=45.0, free_fall_cpu_time_s=15.0)
     assert timed["drop_liggghts_cpu_time_total_s"] == 200.0
     assert timed["campaign_cpu_time_min"] == pytest.approx((200 + 45 + 15) / 60)
+    text = costs.costs_tex(costs.drop_costs(stops, benchmarks), timed)
+    assert "\\CostCpuKnowntrue" in text and "\\newcommand{\\CostCampaignCpuMin}{4.3}" in text
+    assert "\\CostCpuKnownfalse" in costs.costs_tex(table, totals) and "CostCampaignCpuMin" not in costs.costs_tex(table, totals)
     # independent beds: every settle counts
     two_beds = costs.summary(table, [{"job_wall_time_s": 50.0}, {"job_wall_time_s": 30.0}], 99, 1e-6)
     assert (two_beds["beds"], two_beds["settle_job_wall_time_s"]) == (2, 80.0)

@@ -277,8 +277,8 @@ def test_generated_tables(full_tree):
 
 
 def _generated_numbers(tree) -> list[str]:
-    """The texts of the three generated files of macros and flags."""
-    return [tree["tex"]["numbers"].read_text(),
+    """The texts of the generated files of macros and flags."""
+    return [tree["tex"]["numbers"].read_text(), tree["tex"]["costs"].read_text(),
             tree["beyond"]["tex"]["beyond_numbers"].read_text(),
             tree["beyond"]["tex"]["beyond_beds_numbers"].read_text()]
 

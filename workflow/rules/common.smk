@@ -114,6 +114,13 @@ CAMPAIGN_FREE_FALLS = {
 }
 
 
+def heavier_first(wildcards):
+    """Priority of a drop job: its intruder density (kg/m^3). A heavier intruder sinks longer
+    before the stop rule ends its drop (the report's cost table), so the longest drops start
+    first and the cores stay busy to the end instead of one waiting for a last long drop."""
+    return float(wildcards.density_key)
+
+
 def bed_of_drop(wildcards):
     """Folder of the bed a drop falls on; drops outside the campaign table use bed 0."""
     return BED_DIRS[BED_OF_KEY.get(wildcards.density_key, 0)]

@@ -55,7 +55,16 @@ rule tex_inputs:
     params:
         # Every configuration value the report quotes, so that a change reruns the rule.
         settings=config_sections(
-            "bed", "material", "simulation", "drop", "campaign", "features", "models", "figures"
+            "bed",
+            "material",
+            "simulation",
+            "drop",
+            "campaign",
+            "features",
+            "models",
+            "figures",
+            "liggghts",
+            omit=["liggghts.executable", "liggghts.mpirun", "liggghts.mpi_ranks"],
         ),
     script:
         "../scripts/tex_inputs.py"

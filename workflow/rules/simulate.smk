@@ -67,6 +67,7 @@ rule drop:
         runner=f"{RESULTS}/logs/drops/rho_{{density_key}}.runner.log",
     benchmark:
         f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv"
+    priority: heavier_first
     resources:
         **simulation_resources(config, "drop"),
     params:

@@ -97,6 +97,7 @@ rule store_drop:
         runner=f"{RESULTS}/logs/store/drops/rho_{{density_key}}__{{drop_digest}}.runner.log",
     benchmark:
         f"{RESULTS}/benchmarks/store/drops/rho_{{density_key}}__{{drop_digest}}.tsv"
+    priority: heavier_first
     resources:
         **simulation_resources(STORE_RESOURCES_CONFIG, "drop"),
     params:

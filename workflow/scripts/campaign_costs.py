@@ -18,7 +18,8 @@ def main(snakemake):
         settle_cpu = sum(bed.get("cpu_time_s", bed["wall_time_s"]) for bed in beds)
         free_fall_cpu = sum(read_json(p)["cpu_time_s"] for p in i.free_falls)
         totals = costs.summary(table, [costs.read_benchmark(p) for p in i.settle_benchmarks], grain_counts.pop(),
-                               snakemake.params.timestep_s, settle_cpu, free_fall_cpu)
+                               snakemake.params.timestep_s, settle_cpu, free_fall_cpu,
+                               settle_cpu_time_measured=all("cpu_time_s" in bed for bed in beds))
         with atomic_path(snakemake.output.table) as tmp:
             table.to_csv(tmp, index=False, float_format="%.6g")
         write_json(snakemake.output.summary, totals)

@@ -9,10 +9,11 @@ the campaign run) and measures anew:
 - scaling: one 50 ms block of a drop (rho 45) on every settled bed given (--beds; default the
   reduced and the shipped bed) with 1 and, where liggghts.mpi_ranks exists, 2 MPI ranks:
   LIGGGHTS's loop rate in atom-steps per second, and the projected cost of a drop;
-- paths: the drops as shipped against the fast drops (the Hooke table and the shared free
-  fall), the same drops (rho 10, 27.5, 45, the first --path-blocks blocks) run in turn on the
-  shipped bed, CPU time per step of each, and the campaign's CPU and wall time on 2 cores
-  projected for both from the shipped drops' steps (results/benchmarks/drop_costs.csv).
+- paths: the per-contact drops (every drop until 2026-12-21) against the fast drops (the Hooke
+  table and the shared free fall), the same drops (rho 10, 27.5, 45, the first --path-blocks
+  blocks) on the shipped bed, one at a time and two side by side: CPU time per step of each,
+  and the campaign's CPU time projected for both from the shipped drops' steps
+  (results/benchmarks/drop_costs.csv).
 The report goes to stdout and to --out (a text file to commit, with date and machine).
 
     .venv/bin/python workflow/tools/bench_campaign.py [--skip overhead postprocess reduced]
@@ -44,8 +45,10 @@ from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 PARTS = ("overhead", "postprocess", "reduced", "scaling", "paths")
-# The fast drops: both opt-in speed-ups of the drop stage (docs/simulation.md).
+# The fast drops, config.yaml's defaults since 2026-12-21 (docs/simulation.md), and the path of
+# every drop before, both whatever the config given says.
 FAST_PATH = {"liggghts": {"hooke_constants": "per_type_pair"}, "drop": {"shared_free_fall": True}}
+PER_CONTACT_PATH = {"liggghts": {"hooke_constants": "per_contact"}, "drop": {"shared_free_fall": False}}
 
 
 def machine() -> str:
@@ -193,50 +196,76 @@ def _child_cpu_s() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+def _drops_cpu_per_step(configs: dict, densities, bed: Path, meta: dict, work: Path, fall_folder: Path,
+                        at_once: int) -> dict[str, float]:
+    """CPU time per step (s) of each path's drops at `densities`, run by `at_once` threads side by
+    side, each running every drop of the list (one path at a time, the paths in turn)."""
+    import threading
+    per_step = {}
+    for path, config in configs.items():
+        steps = []
+
+        def run(lane: int) -> None:
+            for rho in densities:
+                name = f"{path}_{lane}_{rho:g}"
+                stop = liggghts.drop(config, rho, bed / "bed.restart", bed / "grains.csv", meta,
+                                     liggghts.drop_outputs(work / name), work / f"{name}.log",
+                                     free_fall_folder=fall_folder if liggghts.shared_free_fall(config) else None)
+                # Steps LIGGGHTS ran for this drop (a fast one from the free fall's end).
+                steps.append(stop["steps"] - stop.get("shared_free_fall_steps", 0))
+        before = _child_cpu_s()
+        lanes = [threading.Thread(target=run, args=(lane,)) for lane in range(at_once)]
+        for lane in lanes:
+            lane.start()
+        for lane in lanes:
+            lane.join()
+        if len(steps) != at_once * len(densities):
+            raise RuntimeError(f"paths: {path}: {at_once * len(densities) - len(steps)} drops failed (see above)")
+        per_step[path] = (_child_cpu_s() - before) / sum(steps)
+    return per_step
+
+
 def paths(config_path: Path, results: Path, blocks: int, densities=(10.0, 27.5, 45.0)) -> list[str]:
-    """The shipped drops' path against the fast path on the same drops, one after the other."""
+    """The per-contact path (every drop until 2026-12-21) against the fast path on the same drops,
+    one drop at a time and two side by side (as -j2 runs them)."""
     bed = results / "bed"
     meta = read_json(bed / "bed.json")
     costs_table = pd.read_csv(results / "benchmarks" / "drop_costs.csv", dtype={"density_key": str})
-    cpu = {"today": 0.0, "fast": 0.0}
-    steps = {"today": 0, "fast": 0}
+    configs = {"per-contact": load_config(config_path, overrides=PER_CONTACT_PATH),
+               "fast": load_config(config_path, overrides=FAST_PATH)}
+    for path, config in configs.items():
+        config["drop"]["max_blocks"] = max(blocks, 2) if liggghts.shared_free_fall(config) else blocks
     with tempfile.TemporaryDirectory(prefix="bench-") as work:
         work = Path(work)
-        fast_config = load_config(config_path, overrides=FAST_PATH)
-        fast_config["drop"]["max_blocks"] = max(blocks, 2)
         before = _child_cpu_s()
-        fall = liggghts.free_fall(fast_config, bed / "bed.restart", bed / "grains.csv", meta, work / "fall",
+        fall = liggghts.free_fall(configs["fast"], bed / "bed.restart", bed / "grains.csv", meta, work / "fall",
                                   work / "fall.log")
         fall_cpu = _child_cpu_s() - before
-        for rho in densities:
-            for path in ("today", "fast"):
-                config = fast_config if path == "fast" else load_config(config_path)
-                config["drop"]["max_blocks"] = max(blocks, 2) if path == "fast" else blocks
-                before = _child_cpu_s()
-                stop = liggghts.drop(config, rho, bed / "bed.restart", bed / "grains.csv", meta,
-                                     liggghts.drop_outputs(work / f"{path}_{rho:g}"), work / f"{path}_{rho:g}.log",
-                                     free_fall_folder=work / "fall" if path == "fast" else None)
-                cpu[path] += _child_cpu_s() - before
-                # Steps LIGGGHTS ran for this drop (the fast one from the free fall's end).
-                steps[path] += stop["steps"] - stop.get("shared_free_fall_steps", 0)
-    per_step = {path: cpu[path] / steps[path] for path in cpu}
-    dt = drop_stage(load_config(config_path))["simulation"]["timestep_s"]
+        alone = _drops_cpu_per_step(configs, densities, bed, meta, work / "alone", work / "fall", 1)
+        side_by_side = _drops_cpu_per_step(configs, densities, bed, meta, work / "pairs", work / "fall", 2)
+    dt = drop_stage(configs["fast"])["simulation"]["timestep_s"]
     campaign_steps = int(round((costs_table["physical_time_s"] / dt).sum()))
     drops = len(costs_table)
-    settle_cpu = float(pd.read_csv(results / "benchmarks" / "bed" / "settle.tsv", sep="\t")["cpu_time"].iloc[0])
-    today = campaign_steps * per_step["today"] + settle_cpu
-    fast = (campaign_steps - drops * fall["steps"]) * per_step["fast"] + fall_cpu + settle_cpu
-    return [
-        f"paths: the same drops (rho {', '.join(f'{r:g}' for r in densities)}; the first {blocks} blocks) as shipped "
-        f"and fast (Hooke table + shared free fall), one after the other",
-        f"  CPU per step: shipped {per_step['today'] * 1e3:.3f} ms, fast {per_step['fast'] * 1e3:.3f} ms: "
-        f"{per_step['today'] / per_step['fast']:.2f}x",
-        f"  shared free fall: {fall['steps']} steps ({fall['physical_time_s'] * 1e3:.1f} ms; first contact possible at "
-        f"{fall['first_contact_time_s'] * 1e3:.1f} ms), {fall_cpu:.0f} s CPU, once instead of in each of {drops} drops",
-        f"  campaign ({drops} drops, {campaign_steps / 1e6:.2f} M steps, settle {settle_cpu / 60:.1f} min as shipped): "
-        f"shipped path {today / 60:.0f} CPU-min ({today / 120:.0f} min on 2 cores), fast path {fast / 60:.0f} CPU-min "
-        f"({fast / 120:.0f} min on 2 cores)",
-    ]
+    # The bed's own CPU record, or its LIGGGHTS wall time (a bound: one core) for a bed settled before it.
+    settle_cpu = float(meta.get("cpu_time_s", meta["wall_time_s"]))
+
+    def campaign_min(path: str, per_step: dict) -> float:
+        if path == "fast":
+            return ((campaign_steps - drops * fall["steps"]) * per_step[path] + fall_cpu + settle_cpu) / 60
+        return (campaign_steps * per_step[path] + settle_cpu) / 60
+
+    lines = [f"paths: the same drops (rho {', '.join(f'{r:g}' for r in densities)}; the first {blocks} blocks), "
+             f"per-contact (hooke, each drop's own fall) and fast (Hooke table + shared free fall), in turn",
+             f"  shared free fall: {fall['steps']} steps ({fall['physical_time_s'] * 1e3:.1f} ms; first contact possible at "
+             f"{fall['first_contact_time_s'] * 1e3:.1f} ms), {fall_cpu:.0f} s CPU, once instead of in each of {drops} drops"]
+    for label, per_step in (("one drop at a time", alone), ("two side by side (-j2)", side_by_side)):
+        lines += [f"  {label}: CPU per step per-contact {per_step['per-contact'] * 1e3:.3f} ms, fast "
+                  f"{per_step['fast'] * 1e3:.3f} ms: {per_step['per-contact'] / per_step['fast']:.2f}x; campaign "
+                  f"({drops} drops, {campaign_steps / 1e6:.2f} M steps, settle {settle_cpu / 60:.1f} min): per-contact "
+                  f"{campaign_min('per-contact', per_step):.0f} CPU-min, fast {campaign_min('fast', per_step):.0f} CPU-min"]
+    lines.append(f"  two side by side cost {side_by_side['fast'] / alone['fast']:.2f}x (fast) and "
+                 f"{side_by_side['per-contact'] / alone['per-contact']:.2f}x (per-contact) the CPU per step of one alone")
+    return lines
 
 
 def main(argv=None) -> None:

@@ -70,12 +70,15 @@ def by_stop_time(costs: pd.DataFrame) -> pd.DataFrame:
 
 
 def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grain_count: int,
-            timestep_s: float, settle_cpu_time_s: float = math.nan, free_fall_cpu_time_s: float = 0.0) -> dict:
+            timestep_s: float, settle_cpu_time_s: float = math.nan, free_fall_cpu_time_s: float = 0.0,
+            settle_cpu_time_measured: bool = True) -> dict:
     """Totals a user plans with: job times, simulated time, cost per simulated second and per atom-step.
 
     settle_benchmarks: one per settled bed (one for the paper's shared bed); their times add up.
     settle_cpu_time_s, free_fall_cpu_time_s: LIGGGHTS's CPU time (s) of the settles and of the
     shared free falls; with the drops' they make the campaign's CPU time (NaN if any is unknown).
+    settle_cpu_time_measured: false when settle_cpu_time_s is a bound (the LIGGGHTS wall time of
+    a bed settled before its record kept the CPU time).
     """
     settle = float(sum(b["job_wall_time_s"] for b in settle_benchmarks))
     total_job = float(costs["job_wall_time_s"].sum())
@@ -102,6 +105,7 @@ def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grai
         "drop_liggghts_cpu_time_total_s": float(costs["liggghts_cpu_time_s"].to_numpy().sum()),
         "free_fall_cpu_time_s": float(free_fall_cpu_time_s),
         "settle_cpu_time_s": float(settle_cpu_time_s),
+        "settle_cpu_time_measured": bool(settle_cpu_time_measured),
         "campaign_cpu_time_min": float(costs["liggghts_cpu_time_s"].to_numpy().sum() + free_fall_cpu_time_s
                                        + settle_cpu_time_s) / 60,
     }
@@ -124,6 +128,20 @@ def costs_tex(costs: pd.DataFrame, totals: dict) -> str:
         macro("CostAtomStepsPerS", f"{totals['atom_steps_per_second'] / 1e6:.2f}"),
         macro("CostMaxRssMB", f"{totals['max_rss_MB']:.0f}"),
     ]
+    cpu_known = math.isfinite(totals.get("campaign_cpu_time_min", math.nan))
+    out += [
+        f"\\newif\\ifCostCpuKnown\\CostCpuKnown{'true' if cpu_known else 'false'}\n",
+        f"\\newif\\ifCostSettleCpuMeasured\\CostSettleCpuMeasured"
+        f"{'true' if totals.get('settle_cpu_time_measured') else 'false'}\n",
+    ]
+    if cpu_known:
+        out += [
+            macro("CostCampaignCpuMin", f"{totals['campaign_cpu_time_min']:.1f}"),
+            macro("CostTwoCoresMin", f"{totals['campaign_cpu_time_min'] / 2:.1f}"),
+            macro("CostDropCpuMin", f"{totals['drop_liggghts_cpu_time_total_s'] / 60:.1f}"),
+            macro("CostFreeFallCpuS", f"{totals['free_fall_cpu_time_s']:.0f}"),
+            macro("CostSettleCpuS", f"{totals['settle_cpu_time_s']:.0f}"),
+        ]
     rows = [
         f"{r.physical_time_s * 1e3:.0f} & {r.drops} & {r.density_min_kg_m3:.1f}--{r.density_max_kg_m3:.1f} & "
         f"{r.job_wall_time_mean_s:.0f} & {r.job_wall_time_max_s:.0f} \\\\"

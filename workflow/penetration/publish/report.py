@@ -26,6 +26,7 @@ import pandas as pd
 
 from penetration.runtime import atomic_path, read_json
 from penetration.simulation.campaign import pick_density_key
+from penetration.simulation.identity import ABSENT_MEANS
 from penetration.vocabulary import (DENSITY_COLUMN, FEATURE_COLUMNS, LABEL_COLUMN, MM_PER_M, MODEL_KEYS,
                                     MODEL_MACROS, MODEL_NAMES, MS_PER_S, PAPER_FEATURE_COLUMNS,
                                     RELATIVE_ERROR_BAND, WindowText, feature, feature_macro,
@@ -487,13 +488,24 @@ def _drop_macros(m: Macros, data: ReportData) -> None:
     m.add("IntruderGapMm", fmt_mm(float(np.mean(y0)) - dcfg["intruder_radius_m"]
                                   - data.bed["y_sup_m"], 3))
     drop_dt = {round(s["physical_time_s"] / s["steps"], 15) for s in stops}
-    m.add("DropTimestepS", fmt_sci(drop_dt.pop()) if len(drop_dt) == 1 else "mixed")
+    drop_dt_s = next(iter(drop_dt))
+    m.add("DropTimestepS", fmt_sci(drop_dt_s) if len(drop_dt) == 1 else "mixed")
     wall = np.array([s["wall_time_s"] for s in stops])
     m.add("CampaignWallTimeH", tex_number(float(wall.sum()) / 3600.0, 1))
     m.add("DropWallTimeMeanS", tex_number(float(wall.mean()), 0))
     blocks = data.drops["blocks_run"]
     m.add("BlocksRunMin", fmt_int(blocks.min()))
     m.add("BlocksRunMax", fmt_int(blocks.max()))
+    # How the drops ran (the Methods say which campaign this is): the contact constants from the
+    # config, the shared free fall from the stop records (a drop that resumed from one says so).
+    hooke = data.config.get("liggghts", {}).get("hooke_constants", ABSENT_MEANS["liggghts.hooke_constants"])
+    m.flag("HookeTable", hooke == "per_type_pair")
+    falls = {s.get("shared_free_fall_steps") for s in stops}
+    if len(falls) != 1:
+        raise ValueError(f"the drops' stop records disagree on the shared free fall (steps {sorted(map(str, falls))})")
+    fall_steps = falls.pop()
+    m.flag("SharedFreeFall", fall_steps is not None)
+    m.add("FreeFallMs", fmt_plain((fall_steps or 0) * drop_dt_s * MS_PER_S))
 
 
 def _contact_macros(m: Macros, data: ReportData) -> None:
