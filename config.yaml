@@ -6,6 +6,9 @@ results_dir: results
 
 liggghts:
   executable: liggghts
+  # The Hooke constants as a table per pair of atom types, the same physics 1.5x faster
+  # (studies/fast_drops.yaml; the campaign before 2026-12-21 ran per_contact: studies/per_contact_campaign.yaml).
+  hooke_constants: per_type_pair
 
 bed:
   box_x_m: 0.10
@@ -47,6 +50,8 @@ drop:
   max_blocks: 60
   snapshot_time_s: 0.05
   capped_drops: exclude
+  # One free fall before the first contact, shared by every drop (rule free_fall).
+  shared_free_fall: true
 
 campaign:
   size: 100

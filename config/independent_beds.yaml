@@ -8,6 +8,15 @@
 # size keeps the drops already run (bed k always has seed bed.seed + 1000 k).
 results_dir: results/independent_beds
 
+# Its drops ran with the per-contact Hooke constants, each with its own free fall (every drop
+# before 2026-12-21; config.yaml's fast path since, studies/fast_drops.yaml compares the two).
+# A shared free fall would not save anything here: every bed has one drop.
+liggghts:
+  hooke_constants: per_contact
+
+drop:
+  shared_free_fall: false
+
 campaign:
   size: 30
   beds: per_drop

@@ -5,6 +5,11 @@
 # last two were dropped with a 2 us step (their beds settled at the campaign's 1 us).
 description: >-
   Which friction, restitution and stiffness give the paper's contact time and depths?
+# Its drops ran with the per-contact Hooke constants, each with its own free fall: the path of
+# every drop before 2026-12-21 (studies/fast_drops.yaml compares it with config.yaml's fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: material.friction
     label: mu

@@ -5,6 +5,11 @@
 description: >-
   How far apart do drops land that differ only by a micrometre shift of the release point,
   with ten replicates at every density?
+# Its drops ran with the per-contact Hooke constants, each with its own free fall: the path of
+# every drop before 2026-12-21 (studies/fast_drops.yaml compares it with config.yaml's fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: density_kg_m3
     label: rho

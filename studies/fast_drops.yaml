@@ -9,6 +9,11 @@
 description: >-
   Do the fast drops, with the Hooke constants as a table and with the free fall shared, land
   where the shipped drops land, within the chaos of a drop?
+# The reference levels, compared with: the drops as shipped before 2026-12-21 (config.yaml's
+# defaults since then are the fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: liggghts.hooke_constants
     label: hooke

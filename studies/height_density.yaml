@@ -4,6 +4,11 @@
 description: >-
   How the maximum penetration scales with drop height and intruder density, against the
   depth law of Uehara et al. (PRL 90, 194301, 2003) and the stopping time of Ambroso et al.
+# Its drops ran with the per-contact Hooke constants, each with its own free fall: the path of
+# every drop before 2026-12-21 (studies/fast_drops.yaml compares it with config.yaml's fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: drop.gap_m          # release gap above y_sup: impact speeds ~0.14 to ~1.4 m/s
     label: gap

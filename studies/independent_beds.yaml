@@ -6,6 +6,11 @@
 description: >-
   Does one shared bed bias the models? The campaign's first 30 drops again, each on a freshly
   settled bed of its own.
+# Its drops ran with the per-contact Hooke constants, each with its own free fall: the path of
+# every drop before 2026-12-21 (studies/fast_drops.yaml compares it with config.yaml's fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: bed.seed
     label: seed

@@ -5,6 +5,11 @@
 description: >-
   Does doubling the drops' time step (1 to 2 us) change the maximum penetration or the six
   features beyond what the chaos of a drop does?
+# Its drops ran with the per-contact Hooke constants, each with its own free fall: the path of
+# every drop before 2026-12-21 (studies/fast_drops.yaml compares it with config.yaml's fast path).
+base:
+  liggghts: {hooke_constants: per_contact}
+  drop: {shared_free_fall: false}
 factors:
   - key: simulation.drop_timestep_s
     label: dt

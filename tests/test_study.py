@@ -157,8 +157,16 @@ def planned(path, config=CAMPAIGN, keys=CAMPAIGN_KEYS):
     return {p.drop.key: p for p in plan(load_study(path, config), config, keys)}
 
 
-def test_the_height_study_reads_its_paper_gap_row_from_the_campaign_and_keeps_the_rest_in_the_store():
-    drops = planned(study_path("height_density"))
+def without_base(tmp_path, name):
+    """A copy of the shipped study `name` without its base overrides (on config.yaml's settings)."""
+    spec = yaml.safe_load(study_path(name).read_text())
+    spec.pop("base", None)
+    return study_file(tmp_path, name, **{k: v for k, v in spec.items() if k != "description"})
+
+
+def test_the_height_study_reads_its_paper_gap_row_from_the_campaign_and_keeps_the_rest_in_the_store(tmp_path):
+    # On config.yaml's settings (the shipped study pins the path its drops ran: see the next test).
+    drops = planned(without_base(tmp_path, "height_density"))
     at_paper_gap = {key: p for key, p in drops.items() if key.startswith("gap_0.001__")}
     assert [p.folder for p in at_paper_gap.values()] == [f"drops/rho_{p.density_key}" for p in at_paper_gap.values()]
     assert all(p.in_campaign and p.trajectory == f"trajectories/rho_{p.density_key}.csv.gz" for p in at_paper_gap.values())
@@ -170,6 +178,19 @@ def test_the_height_study_reads_its_paper_gap_row_from_the_campaign_and_keeps_th
     assert len({p.folder for p in others}) == 30
     # A gap changes the drop, not the bed: every drop falls on the campaign's bed.
     assert {p.bed_folder for p in drops.values()} == {"bed"}
+
+
+def test_a_study_that_pins_the_per_contact_path_reads_the_per_contact_campaigns_drops_from_the_store():
+    """The shipped height study ran before the campaign moved to the fast path: its paper-gap
+    row is the per-contact campaign's drops, the same folders as per_contact_campaign's."""
+    height = {p.density_key: p for key, p in planned(study_path("height_density")).items() if key.startswith("gap_0.001__")}
+    per_contact = {p.density_key: p for p in planned(study_path("per_contact_campaign")).values() if not p.twin_only}
+    assert len(height) == 10 and not any(p.in_campaign for p in height.values())
+    assert all(p.folder == per_contact[key].folder for key, p in height.items())
+    # The settings leave out a key at the value its absence means (identity.ABSENT_MEANS).
+    assert all("hooke_constants" not in p.settings["liggghts"] and "shared_free_fall" not in p.settings["drop"]
+               for p in per_contact.values())
+    assert len(per_contact) == 100 and not any(p.in_campaign for p in per_contact.values())
 
 
 def test_two_studies_that_need_the_same_drop_read_one_folder(tmp_path):
@@ -266,19 +287,34 @@ def test_a_key_with_named_choices_takes_its_names_as_levels(tmp_path):
     drops = study_drops(study)
     assert [d.key for d in drops] == ["hooke_per_contact__rho_20.000", "hooke_per_type_pair__rho_20.000"]
     assert drops[1].levels == {"hooke": "per_type_pair", "rho": 20.0}
-    # The name absent from a config means is the base level, and the twin of every drop.
-    assert base_levels(study) == {"hooke": "per_contact"}
-    assert {twin.key for twin in study_twins(study).values()} == {"hooke_per_contact__rho_20.000"}
+    # The config's level is the base level, and the twin of every drop: config.yaml's ...
+    assert CAMPAIGN["liggghts"]["hooke_constants"] == "per_type_pair"
+    assert base_levels(study) == {"hooke": "per_type_pair"}
+    assert {twin.key for twin in study_twins(study).values()} == {"hooke_per_type_pair__rho_20.000"}
+    # ... or the study's own base.
+    pinned = load_study(study_file(tmp_path, "pinned", factors=[HOOKE, DENSITY], twins={"factors": ["hooke"]},
+                                   base={"liggghts": {"hooke_constants": "per_contact"}}))
+    assert base_levels(pinned) == {"hooke": "per_contact"}
+
+
+def without_key(config: dict, dotted: str) -> dict:
+    """A copy of config without the dotted key (a config that leaves it to its absent meaning)."""
+    section, _, key = dotted.partition(".")
+    return {**config, section: {k: v for k, v in config[section].items() if k != key}}
 
 
 def test_the_named_level_a_config_means_without_the_key_is_the_drop_without_the_factor(tmp_path):
-    named = planned(study_file(tmp_path, "named", factors=[HOOKE, DENSITY]))
-    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]))
+    config = without_key(CAMPAIGN, "liggghts.hooke_constants")
+    named = planned(study_file(tmp_path, "named", factors=[HOOKE, DENSITY]), config)
+    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]), config)
     assert named["hooke_per_contact__rho_20.000"].folder == plain["rho_20.000"].folder
     table = named["hooke_per_type_pair__rho_20.000"]
     assert table.folder != plain["rho_20.000"].folder and table.settings["liggghts"]["hooke_constants"] == "per_type_pair"
     # How the drops get their constants leaves the bed as it is: both on the campaign's bed.
     assert table.bed_folder == plain["rho_20.000"].bed_folder == "bed"
+    # With the key, its level is the drop without the factor: config.yaml's per_type_pair.
+    on_config = planned(study_file(tmp_path, "named", factors=[HOOKE, DENSITY]))
+    assert on_config["hooke_per_type_pair__rho_20.000"].folder == planned(study_file(tmp_path, "plain", factors=[DENSITY]))["rho_20.000"].folder
 
 
 @pytest.mark.parametrize("factor, says", [
@@ -313,9 +349,10 @@ def test_a_true_or_false_key_takes_true_and_false_as_levels(tmp_path):
     drops = study_drops(study)
     assert [d.key for d in drops] == ["fall_false__rho_20.000", "fall_true__rho_20.000"]
     assert drops[1].levels["fall"] is True and drops[1].overrides == {"drop": {"shared_free_fall": True}}
-    assert base_levels(study) == {"fall": False}
-    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]))
-    assert planned(path)["fall_false__rho_20.000"].folder == plain["rho_20.000"].folder
+    assert base_levels(study) == {"fall": True}  # config.yaml's
+    config = without_key(CAMPAIGN, "drop.shared_free_fall")
+    plain = planned(study_file(tmp_path, "plain", factors=[DENSITY]), config)
+    assert planned(path, config)["fall_false__rho_20.000"].folder == plain["rho_20.000"].folder
     with pytest.raises(ConfigError, match="'drop.shared_free_fall' takes true or false"):
         load_study(study_file(tmp_path, "bad", factors=[{**fall, "values": [0, 1]}, DENSITY]))
     assert study_comparison.as_level("True") is True and display_level(True, "drop.shared_free_fall") == "true"
