@@ -48,16 +48,22 @@ def test_the_independent_beds_study_reproduces_the_shipped_independent_bed_datas
     twins = study[study["twin_only"] == "True"]
     study = study[study["twin_only"] == "False"].reset_index(drop=True)
     assert len(study) == 30 and study["bed_folder"].nunique() == 30
-    # Their twins: the same densities on the campaign's bed, the campaign's own drops.
+    # Their twins: the same densities on the campaign's bed, the per-contact campaign's drops.
     assert sorted(twins["density_key"]) == sorted(study["density_key"]) and set(twins["bed_folder"]) == {"bed"}
+    assert set(twins["drop_folder"].str.slice(0, 12)) == {"store/drops/"}
     columns = [c for c in shipped.columns if c not in ("drop_id", "bed_id")]
     pd.testing.assert_frame_equal(study[columns], shipped[columns])
     assert set(study["drop_folder"].str.slice(0, 12)) == {"store/drops/"}
 
 
+# The shared-bed comparison as the beyond rule shipped it while the campaign ran per contact
+# (commit c0df96d): the study's twins are those per-contact drops (its base pins the path).
+PER_CONTACT_COMPARISON = REPO / "tests" / "references" / "independent_beds_per_contact"
+
+
 def test_the_independent_beds_twins_reproduce_the_shipped_shared_bed_comparison():
     # Drop minus twin is the independent-bed drop minus its shared-bed drop (bed_comparison.py).
-    shipped = json.loads((REPO / "results" / "beyond" / "independent_beds" / "summary.json").read_text())
+    shipped = json.loads((PER_CONTACT_COMPARISON / "summary.json").read_text())
     twins = pd.read_csv(REPO / "results" / "studies" / "independent_beds" / "comparison" / "twins.csv")
     label = twins[(twins["window_origin"] == "release") & (twins["quantity"] == "penetration_depth_m")].iloc[0]
     assert label["n"] == shipped["n_pairs"] == 30
@@ -67,12 +73,19 @@ def test_the_independent_beds_twins_reproduce_the_shipped_shared_bed_comparison(
 
 
 def test_the_independent_beds_twin_scores_reproduce_the_shipped_model_comparison():
-    # The same repeated K-fold folds over the same 30 pairs, the campaign's hyperparameters.
+    # The same repeated K-fold folds over the same 30 pairs, the campaign's hyperparameters: the
+    # models the fast campaign tuned alike (Ridge's alpha; the forest's depth moved from 5 to 8).
     renamed = {new: old for old, new in TWIN_CAMPAIGNS.items()}
+    then = json.loads((PER_CONTACT_COMPARISON / "summary.json").read_text())["hyperparameters"]
+    now = json.loads((RESULTS / "models" / "window_050ms" / "metrics.json").read_text())["models"]
+    alike = [model for model, params in then.items() if now[model]["best_params"] == params]
+    assert "ridge" in alike
     for name in ("scores", "bootstrap"):
-        shipped = pd.read_csv(RESULTS / "beyond" / "independent_beds" / f"{name}.csv")
+        shipped = pd.read_csv(PER_CONTACT_COMPARISON / f"{name}.csv")
+        shipped = shipped[shipped["model"].isin(alike)]
         study = study_csv("independent_beds", f"comparison/twin_{name}.csv")
-        study = study[study["window_origin"] == "release"].assign(campaign=lambda t: t["campaign"].map(renamed))
+        study = study[(study["window_origin"] == "release") & study["model"].isin(alike)].assign(
+            campaign=lambda t: t["campaign"].map(renamed))
         merged = shipped.merge(study, on=["campaign", "model", "metric"], suffixes=("_shipped", ""), validate="one_to_one")
         assert len(merged) == len(shipped) > 0
         for column in ("mean", "low", "high") if name == "scores" else ("estimate", "difference", "low", "high"):

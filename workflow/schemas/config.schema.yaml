@@ -34,7 +34,8 @@ properties:
         type: string
         pattern: "^[A-Za-z0-9_./-]+$"
         description: "MPI launcher used when mpi_ranks > 1 (absent: mpirun, from Debian's openmpi-bin); called as `MPIRUN -np N liggghts ...`"
-      # No schema default either: absent is per_contact, the constants of every shipped drop.
+      # No schema default either: absent is per_contact, the constants of every drop before
+      # 2026-12-21 (config.yaml sets per_type_pair since).
       hooke_constants:
         enum: [per_contact, per_type_pair]
         description: "how the drops get their Hooke constants (kn, kt, damping); per_contact (or absent): LIGGGHTS's `hooke` derives them at every contact and step (decks/contact_hooke.in); per_type_pair: computed once with the same formulas per pair of atom types (grain size classes, intruder, walls) and looked up by `hooke/stiffness` (decks/contact_hooke_table.in, penetration/simulation/contact_table.py), the same physics 1.5x faster; trajectories then differ by round-off, which the chaos of a drop amplifies. The settle always uses per_contact"
@@ -101,7 +102,7 @@ properties:
       max_blocks: {type: integer, minimum: 1, description: safety cap on blocks}
       snapshot_time_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: time of the mid-drop bed snapshot}
       capped_drops: {enum: [exclude, keep], default: exclude, description: whether drops that reach max_blocks enter the models}
-      # No schema default: absent is false, how every shipped drop ran.
+      # No schema default: absent is false, how every drop ran before 2026-12-21 (config.yaml: true).
       shared_free_fall: {type: boolean, description: "true: the intruder's fall before its first contact is run once per bed, release point and drop settings (rule free_fall, <bed>/free_falls/<digest>/) and every drop resumes from its restart with its own density (the fall does not depend on the mass), saving ~10 % of the campaign's steps; the trajectories then differ by round-off from the first contact on; false (or absent): each drop falls on its own"}
   campaign:
     type: object
