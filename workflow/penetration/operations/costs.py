@@ -71,14 +71,14 @@ def by_stop_time(costs: pd.DataFrame) -> pd.DataFrame:
 
 def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grain_count: int,
             timestep_s: float, settle_cpu_time_s: float = math.nan, free_fall_cpu_time_s: float = 0.0,
-            settle_cpu_time_measured: bool = True) -> dict:
+            settle_cpu_time_measured: bool = True, free_fall_cpu_time_measured: bool = True) -> dict:
     """Totals a user plans with: job times, simulated time, cost per simulated second and per atom-step.
 
     settle_benchmarks: one per settled bed (one for the paper's shared bed); their times add up.
     settle_cpu_time_s, free_fall_cpu_time_s: LIGGGHTS's CPU time (s) of the settles and of the
     shared free falls; with the drops' they make the campaign's CPU time (NaN if any is unknown).
-    settle_cpu_time_measured: false when settle_cpu_time_s is a bound (the LIGGGHTS wall time of
-    a bed settled before its record kept the CPU time).
+    settle_cpu_time_measured, free_fall_cpu_time_measured: false when the time is a bound (the
+    LIGGGHTS wall time of a run made before its record kept the CPU time).
     """
     settle = float(sum(b["job_wall_time_s"] for b in settle_benchmarks))
     total_job = float(costs["job_wall_time_s"].sum())
@@ -106,6 +106,7 @@ def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grai
         "free_fall_cpu_time_s": float(free_fall_cpu_time_s),
         "settle_cpu_time_s": float(settle_cpu_time_s),
         "settle_cpu_time_measured": bool(settle_cpu_time_measured),
+        "free_fall_cpu_time_measured": bool(free_fall_cpu_time_measured),
         "campaign_cpu_time_min": float(costs["liggghts_cpu_time_s"].to_numpy().sum() + free_fall_cpu_time_s
                                        + settle_cpu_time_s) / 60,
     }
@@ -133,6 +134,8 @@ def costs_tex(costs: pd.DataFrame, totals: dict) -> str:
         f"\\newif\\ifCostCpuKnown\\CostCpuKnown{'true' if cpu_known else 'false'}\n",
         f"\\newif\\ifCostSettleCpuMeasured\\CostSettleCpuMeasured"
         f"{'true' if totals.get('settle_cpu_time_measured') else 'false'}\n",
+        f"\\newif\\ifCostFreeFallCpuMeasured\\CostFreeFallCpuMeasured"
+        f"{'true' if totals.get('free_fall_cpu_time_measured') else 'false'}\n",
     ]
     if cpu_known:
         out += [
