@@ -57,6 +57,12 @@ def test_cost_summary_by_hand():
     assert two_beds["serial_total_h"] == pytest.approx(330 / 3600)
 
 
+def test_a_run_without_a_cpu_record_counts_with_its_wall_time_and_says_so():
+    assert costs.recorded_cpu_time_s([{"wall_time_s": 10.0, "cpu_time_s": 8.0}]) == (8.0, True)
+    assert costs.recorded_cpu_time_s([{"wall_time_s": 10.0, "cpu_time_s": 8.0}, {"wall_time_s": 5.0}]) == (13.0, False)
+    assert costs.recorded_cpu_time_s([]) == (0.0, True)  # no shared free fall
+
+
 def test_loop_rate_sums_the_loop_time_lines():
     log = ("Loop time of 7.09e-07 on 1 procs for 0 steps with 2700 atoms, finish time Sun Dec 13\n"
            "  50000     2701    0.098369537\n"

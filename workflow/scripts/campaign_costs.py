@@ -13,15 +13,11 @@ def main(snakemake):
         grain_counts = {read_json(p)["grain_count"] for p in i.beds}
         if len(grain_counts) != 1:
             raise ValueError(f"the beds hold different grain counts {sorted(grain_counts)}")
-        beds = [read_json(p) for p in i.beds]
-        falls = [read_json(p) for p in i.free_falls]
-        # A run made before its record kept the CPU time: its LIGGGHTS wall time bounds it (one core).
-        settle_cpu = sum(bed.get("cpu_time_s", bed["wall_time_s"]) for bed in beds)
-        free_fall_cpu = sum(fall.get("cpu_time_s", fall["wall_time_s"]) for fall in falls)
+        settle_cpu, settle_measured = costs.recorded_cpu_time_s([read_json(p) for p in i.beds])
+        fall_cpu, fall_measured = costs.recorded_cpu_time_s([read_json(p) for p in i.free_falls])
         totals = costs.summary(table, [costs.read_benchmark(p) for p in i.settle_benchmarks], grain_counts.pop(),
-                               snakemake.params.timestep_s, settle_cpu, free_fall_cpu,
-                               settle_cpu_time_measured=all("cpu_time_s" in bed for bed in beds),
-                               free_fall_cpu_time_measured=all("cpu_time_s" in fall for fall in falls))
+                               snakemake.params.timestep_s, settle_cpu, fall_cpu,
+                               settle_cpu_time_measured=settle_measured, free_fall_cpu_time_measured=fall_measured)
         with atomic_path(snakemake.output.table) as tmp:
             table.to_csv(tmp, index=False, float_format="%.6g")
         write_json(snakemake.output.summary, totals)

@@ -57,6 +57,14 @@ def drop_costs(stops: dict[str, dict], benchmarks: dict[str, dict]) -> pd.DataFr
     return pd.DataFrame(rows, columns=COST_COLUMNS).sort_values("density_kg_m3", ignore_index=True)
 
 
+def recorded_cpu_time_s(records: list[dict]) -> tuple[float, bool]:
+    """The summed CPU time (s) of runs from their records (bed.json, free_fall.json), and whether
+    every record holds it: a run made before the records kept it counts with its LIGGGHTS wall
+    time, which bounds it (one core)."""
+    total = float(sum(record.get("cpu_time_s", record["wall_time_s"]) for record in records))
+    return total, all("cpu_time_s" in record for record in records)
+
+
 def by_stop_time(costs: pd.DataFrame) -> pd.DataFrame:
     """Drops grouped by their stop time: count, density range, mean and max wall time (s)."""
     grouped = costs.groupby("physical_time_s")
