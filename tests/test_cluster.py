@@ -44,7 +44,8 @@ def test_one_rank_written_out_is_the_same_config_as_none():
     """mpi_ranks: 1 must give the simulation rules the same params as no key (no rerun)."""
     plain = validate(copy.deepcopy(DEFAULT))
     explicit = validate(with_liggghts(mpi_ranks=1, mpirun="/opt/mpi/bin/mpirun"))
-    assert explicit["liggghts"] == plain["liggghts"] == {"executable": "liggghts"}
+    assert explicit["liggghts"] == plain["liggghts"]
+    assert not {"mpi_ranks", "mpirun"} & set(plain["liggghts"])
     assert validate(with_liggghts(mpi_ranks=4))["liggghts"]["mpi_ranks"] == 4
 
 

@@ -277,8 +277,8 @@ def test_generated_tables(full_tree):
 
 
 def _generated_numbers(tree) -> list[str]:
-    """The texts of the generated files of macros and flags."""
-    return [tree["tex"]["numbers"].read_text(), tree["tex"]["costs"].read_text(),
+    """The texts of the three generated files of macros and flags."""
+    return [tree["tex"]["numbers"].read_text(),
             tree["beyond"]["tex"]["beyond_numbers"].read_text(),
             tree["beyond"]["tex"]["beyond_beds_numbers"].read_text()]
 
@@ -301,7 +301,8 @@ def test_sections_use_defined_macros_and_flags(full_tree, reduced_tree):
                    for name in re.findall(r"\\([A-Z][A-Za-z]+)", _without_flags(path.read_text()))}
     for tree in (full_tree, reduced_tree):
         texts = _generated_numbers(tree)
-        flags = {name for text in texts for name in report.parse_flags(text)}
+        # The cost appendix's file holds a table besides its macros and flags.
+        flags = {name for text in [*texts, tree["tex"]["costs"].read_text()] for name in report.parse_flags(text)}
         macros = {name for text in texts for name in report.parse_macros(text)}
         assert used_flags <= flags, used_flags - flags
         assert flags <= used_flags, flags - used_flags
