@@ -2,6 +2,13 @@
 # 0.05 m x 0.12 m box, a smaller intruder and a handful of short drops (a few minutes in all).
 results_dir: results/reduced
 
+# The per-contact path (every drop before 2026-12-21), as a config without these keys reads:
+# the tests and tools that load this file on its own (penetration.config.load_config) and
+# Snakemake, which merges it onto config.yaml's fast path, then run the same drops.
+# tests/test_fast_drops.py runs the fast path on this bed against these drops.
+liggghts:
+  hooke_constants: per_contact
+
 bed:
   box_x_m: 0.05
   box_y_m: 0.12
@@ -30,6 +37,7 @@ simulation:
   output_interval_s: 5.0e-4
 
 drop:
+  shared_free_fall: false
   intruder_radius_m: 0.005
   placement: gap
   gap_m: 0.001

@@ -1,10 +1,9 @@
 """The two ways a drop runs faster, together, on the reduced bed of conftest.reduced_run: the
 Hooke table (liggghts.hooke_constants: per_type_pair) and the shared free fall
-(drop.shared_free_fall), config.yaml's defaults. The fast drop must be the per-contact drop (the
-stage-0 deck, each drop's own fall, run here on the same bed) up to the first contact, bit for
-bit, and a whole drop after it: one trajectory from t = 0, the first block's mean speed as
-LIGGGHTS averages it, a depth the chaos of a drop can explain. (The table's constants against
-LIGGGHTS's own: test_contact_collision.py.)"""
+(drop.shared_free_fall). The fast drop must be the drop the workflow ran (the stage-0 deck,
+per-contact constants) up to the first contact, bit for bit, and a whole drop after it: one
+trajectory from t = 0, the first block's mean speed as LIGGGHTS averages it, a depth the chaos
+of a drop can explain. (The table's constants against LIGGGHTS's own: test_contact_collision.py.)"""
 import json
 
 import numpy as np
@@ -23,8 +22,14 @@ def rows_of(path):
     return liggghts.raw_rows(path)
 
 
-# The path of every drop before 2026-12-21, whatever config.yaml's defaults say.
-PER_CONTACT = {"drop": {"shared_free_fall": False}, "liggghts": {"hooke_constants": "per_contact"}}
+@pytest.fixture(scope="module")
+def shipped(reduced_run):
+    """The reduced run's bed and its lightest drop (stage 0, per-contact constants)."""
+    workdir, config = reduced_run
+    local = workdir / config["results_dir"]
+    folder = sorted((local / "drops").glob("rho_*"))[0]
+    return {"bed": local / "bed", "drop": folder, "density": float(folder.name.removeprefix("rho_")),
+            "meta": json.loads((local / "bed" / "bed.json").read_text())}
 
 
 def run_drop(shipped, folder, free_fall=None, **overrides):
@@ -32,18 +37,6 @@ def run_drop(shipped, folder, free_fall=None, **overrides):
     bed = shipped["bed"]
     return liggghts.drop(config, shipped["density"], bed / "bed.restart", bed / "grains.csv", shipped["meta"],
                          liggghts.drop_outputs(folder), folder / "drop.log", free_fall_folder=free_fall)
-
-
-@pytest.fixture(scope="module")
-def shipped(reduced_run, tmp_path_factory):
-    """The reduced run's bed and the density of its lightest drop, run again per contact."""
-    workdir, config = reduced_run
-    local = workdir / config["results_dir"]
-    density = min(float(folder.name.removeprefix("rho_")) for folder in (local / "drops").glob("rho_*"))
-    bed = {"bed": local / "bed", "density": density, "meta": json.loads((local / "bed" / "bed.json").read_text())}
-    folder = tmp_path_factory.mktemp("per_contact") / "drop"
-    run_drop(bed, folder, **PER_CONTACT)
-    return bed | {"drop": folder}
 
 
 def test_a_fast_drop_is_the_drop_until_its_first_contact_and_a_whole_drop_after_it(shipped, tmp_path):
@@ -77,4 +70,4 @@ def test_a_fast_drop_is_the_drop_until_its_first_contact_and_a_whole_drop_after_
     assert abs(depth[0] - depth[1]) < 2e-3, depth
     # A drop that does not share the fall refuses a free fall folder, and the reverse.
     with pytest.raises(ValueError, match="shared_free_fall"):
-        run_drop(shipped, tmp_path / "refused", free_fall=fall, **PER_CONTACT)
+        run_drop(shipped, tmp_path / "refused", free_fall=fall)
