@@ -24,6 +24,11 @@ def test_identical_drops_differ_only_in_wall_time(tmp_path):
     assert all(r["identical"] for r in rows)
 
 
+def test_the_cpu_time_is_measured_not_simulated(tmp_path):
+    rows = verify.compare_drop(_drop(tmp_path / "a", cpu_time_s=80.0), _drop(tmp_path / "b", cpu_time_s=95.5))
+    assert all(r["identical"] for r in rows)
+
+
 def test_one_changed_byte_or_stop_field_is_a_difference(tmp_path):
     shipped = _drop(tmp_path / "a")
     rows = verify.compare_drop(shipped, _drop(tmp_path / "b", trajectory="step time\n0 0.1\n", blocks=6))

@@ -17,7 +17,7 @@ from penetration.runtime import MalformedFileError, file_entry, read_json, read_
 
 COMPARED_FILES = ("trajectory.txt", "blocks.txt", "snapshot_050ms.csv", "snapshot_final.csv")
 # Measured, not simulated: they differ between runs of the same drop.
-UNCOMPARED_STOP_FIELDS = {"wall_time_s"}
+UNCOMPARED_STOP_FIELDS = {"wall_time_s", "cpu_time_s"}
 
 
 def pick(keys: list[str], count: int, seed: int) -> list[str]:
