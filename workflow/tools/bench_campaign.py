@@ -246,8 +246,7 @@ def paths(config_path: Path, results: Path, blocks: int, densities=(10.0, 27.5, 
     dt = drop_stage(configs["fast"])["simulation"]["timestep_s"]
     campaign_steps = int(round((costs_table["physical_time_s"] / dt).sum()))
     drops = len(costs_table)
-    # The bed's own CPU record, or its LIGGGHTS wall time (a bound: one core) for a bed settled before it.
-    settle_cpu = float(meta.get("cpu_time_s", meta["wall_time_s"]))
+    settle_cpu, _ = costs.recorded_cpu_time_s([meta])
 
     def campaign_min(path: str, per_step: dict) -> float:
         if path == "fast":

@@ -93,6 +93,8 @@ def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grai
     total_liggghts = float(costs["liggghts_wall_time_s"].sum())
     simulated = float(costs["physical_time_s"].sum())
     atom_steps = simulated / timestep_s * (grain_count + 1)
+    # sum() would skip a drop without a CPU record; a total that misses drops is no total.
+    drop_cpu = float(costs["liggghts_cpu_time_s"].to_numpy().sum())
     return {
         "drops": int(len(costs)),
         "beds": len(settle_benchmarks),
@@ -109,14 +111,12 @@ def summary(costs: pd.DataFrame, settle_benchmarks: list[dict[str, float]], grai
         "atom_steps_per_second": atom_steps / total_liggghts if total_liggghts else math.nan,
         "max_rss_MB": float(np.nanmax(costs["max_rss_MB"].to_numpy())),
         "serial_total_h": (settle + total_job) / 3600,
-        # sum() would skip a drop without a CPU record; a total that misses drops is no total.
-        "drop_liggghts_cpu_time_total_s": float(costs["liggghts_cpu_time_s"].to_numpy().sum()),
+        "drop_liggghts_cpu_time_total_s": drop_cpu,
         "free_fall_cpu_time_s": float(free_fall_cpu_time_s),
         "settle_cpu_time_s": float(settle_cpu_time_s),
         "settle_cpu_time_measured": bool(settle_cpu_time_measured),
         "free_fall_cpu_time_measured": bool(free_fall_cpu_time_measured),
-        "campaign_cpu_time_min": float(costs["liggghts_cpu_time_s"].to_numpy().sum() + free_fall_cpu_time_s
-                                       + settle_cpu_time_s) / 60,
+        "campaign_cpu_time_min": (drop_cpu + free_fall_cpu_time_s + settle_cpu_time_s) / 60,
     }
 
 
