@@ -5,7 +5,7 @@ import pytest
 import yaml
 
 from penetration.simulation import campaign
-from penetration.config import ConfigError, load_config, step_counts, validate, workflow_config
+from penetration.config import ConfigError, load_config, load_workflow_config, step_counts, validate, workflow_config
 
 pytestmark = pytest.mark.unit
 
@@ -179,3 +179,19 @@ def test_a_shared_free_fall_needs_two_blocks():
         workflow_config({"drop": {"shared_free_fall": True, "max_blocks": 1}})
     assert "shared_free_fall" not in workflow_config({"drop": {"shared_free_fall": False}})["drop"]
     assert "hooke_constants" not in workflow_config({"liggghts": {"hooke_constants": "per_contact"}})["liggghts"]
+
+
+def test_a_config_file_loads_for_the_tools_as_snakemake_merges_it(tmp_path):
+    # config/big.yaml spells out its sections but not the contact path: Snakemake merges it onto
+    # config.yaml, so it runs config.yaml's path, not the one a key left out means on its own.
+    big = load_workflow_config("config/big.yaml")
+    assert big["liggghts"]["hooke_constants"] == DEFAULT["liggghts"]["hooke_constants"] == "per_type_pair"
+    assert big["drop"]["shared_free_fall"] is DEFAULT["drop"]["shared_free_fall"] is True
+    assert big["bed"]["grain_count"] == 27000
+    assert "hooke_constants" not in load_config("config/big.yaml")["liggghts"]  # alone: per contact
+    overlay = tmp_path / "overlay.yaml"
+    overlay.write_text("results_dir: elsewhere\ndrop: {max_blocks: 9}\n")
+    merged = load_workflow_config(overlay, overrides={"drop": {"stop_speed_m_s": 0.02}})
+    assert merged == workflow_config({"results_dir": "elsewhere", "drop": {"max_blocks": 9, "stop_speed_m_s": 0.02}})
+    with pytest.raises(ConfigError):
+        load_config(overlay)  # an overlay is not a config on its own

@@ -1,6 +1,9 @@
 """make verify's comparison: every rerun output against the shipped drop's integrity record,
 the stop record field by field without the wall time."""
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 from penetration.operations import verify
 from penetration.runtime import MalformedFileError, RECORD_NAME, write_record
@@ -61,3 +64,19 @@ def test_the_rerun_is_compared_with_the_record_not_with_a_shipped_file_changed_s
     (shipped / RECORD_NAME).unlink()
     with pytest.raises(MalformedFileError, match="no integrity record to verify against"):
         verify.shipped_record(shipped)
+
+
+def test_the_tool_reads_an_overlay_as_snakemake_does(tmp_path):
+    # `make verify CONFIG=config/independent_beds.yaml` passes an overlay: merged onto config.yaml
+    # it names a results folder, here one without drops, so nothing is rerun.
+    overlay = tmp_path / "overlay.yaml"
+    overlay.write_text(f"results_dir: {tmp_path / 'results'}\n")
+    tool = Path(__file__).resolve().parents[1] / "workflow" / "tools" / "verify.py"
+    result = subprocess.run([sys.executable, str(tool), "--configfile", str(overlay), "--drops", "1"],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 2 and result.stderr.strip() == \
+        f"no recorded drops of the campaign under {tmp_path / 'results'}: nothing to verify", result.stderr
+    overlay.write_text("drop: {max_blocks: 0}\n")
+    result = subprocess.run([sys.executable, str(tool), "--configfile", str(overlay)], capture_output=True, text=True)
+    assert result.returncode == 2 and result.stderr.startswith("verify: invalid configuration"), result.stderr
+    assert "config key 'drop.max_blocks'" in result.stderr and "Traceback" not in result.stderr, result.stderr

@@ -120,11 +120,16 @@ def load_config(path: str | Path, overrides: dict | None = None) -> dict:
     return validate(config)
 
 
-def load_workflow_config(path: str | Path) -> dict:
+def load_workflow_config(path: str | Path, overrides: dict | None = None) -> dict:
     """The config Snakemake runs with `--configfile path`: config.yaml (beside the Snakefile)
-    with `path` merged on top, validated. An overlay such as config/independent_beds.yaml
-    is not a config on its own."""
-    return workflow_config(read_config_file(path))
+    with `path` merged on top, then the nested `overrides`, validated. An overlay such as
+    config/independent_beds.yaml is not a config on its own, and a full config that leaves a
+    key out (config/big.yaml) takes config.yaml's value, not the schema's default: every tool
+    that takes --configfile loads it this way, so that it sees the drops Snakemake runs."""
+    config = read_config_file(path)
+    if overrides:
+        merge_into(config, overrides)
+    return workflow_config(config)
 
 
 def workflow_config(overrides: dict) -> dict:

@@ -34,7 +34,7 @@ sys.path.insert(0, str(REPO / "workflow"))
 import pandas as pd  # noqa: E402
 
 from penetration.simulation import liggghts  # noqa: E402
-from penetration.config import load_config  # noqa: E402
+from penetration.config import load_workflow_config  # noqa: E402
 
 N_TILES = 10
 
@@ -94,20 +94,20 @@ def main() -> None:
     parser.add_argument("--density", type=float, default=30.0, help="intruder density of the drop, kg/m^3")
     args = parser.parse_args()
     print(f"load average at start: {os.getloadavg()}")
-    big = load_config(REPO / "config" / "big.yaml")
+    big = load_workflow_config(REPO / "config" / "big.yaml")
     shipped = REPO / "results" / "bed"
     grains = pd.read_csv(shipped / "grains.csv")
     shipped_meta = json.loads((shipped / "bed.json").read_text())
     rows = []
     with tempfile.TemporaryDirectory(prefix="bench-big-") as tmp:
         tmp = Path(tmp)
-        default = load_config(REPO / "config.yaml")
+        default = load_workflow_config(REPO / "config.yaml")
         restart, tiles = tiled_restart(grains, default["bed"]["box_y_m"], default["bed"]["box_z_half_m"],
                                        default["bed"]["grain_density_kg_m3"], tmp)
         tiled_meta = liggghts.bed_metadata(tiles, N_TILES * 0.1)
         for ranks in args.ranks:
             # Settle: the big bed's own, cut short by its cap.
-            settle_cfg = load_config(REPO / "config" / "big.yaml", overrides={
+            settle_cfg = load_workflow_config(REPO / "config" / "big.yaml", overrides={
                 "liggghts": {"mpi_ranks": ranks},
                 "bed": {"max_settle_time_s": args.settle_ms / 1000, "check_interval_s": args.settle_ms / 1000}})
             out = tmp / f"settle-{ranks}"
@@ -125,11 +125,13 @@ def main() -> None:
                     ("drop (tiled 27 000-grain bed)", restart, tiles, tiled_meta | {"grain_count": len(tiles)},
                      N_TILES * 0.1),
                     ("drop (shipped 2700-grain bed)", shipped / "bed.restart", grains, shipped_meta, 0.1)):
-                drop_cfg = load_config(REPO / "config.yaml", overrides={
+                drop_cfg = load_workflow_config(REPO / "config.yaml", overrides={
                     "liggghts": {"mpi_ranks": ranks},
                     "bed": {"box_x_m": box_x, "grain_count": len(bed_grains)},
-                    # One block of drop_ms; the intruder over the middle of a tile, as on the shipped bed.
+                    # One block of drop_ms, so with its own fall (a shared one needs two blocks);
+                    # the intruder over the middle of a tile, as on the shipped bed.
                     "drop": {"block_time_s": args.drop_ms / 1000, "max_blocks": 1, "snapshot_time_s": args.drop_ms / 1000,
+                             "shared_free_fall": False,
                              "intruder_x0_m": box_x / 2 + 0.05 if box_x > 0.1 else None},
                     "features": {"windows_s": [args.drop_ms / 1000], "main_window_s": args.drop_ms / 1000}})
                 out = tmp / f"drop-{ranks}-{len(bed_grains)}"

@@ -40,7 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.operations import costs  # noqa: E402
 from penetration.simulation import liggghts  # noqa: E402
-from penetration.config import drop_stage, load_config, load_schema  # noqa: E402
+from penetration.config import drop_stage, load_schema, load_workflow_config  # noqa: E402
 from penetration.runtime import atomic_path, read_json  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -115,7 +115,7 @@ def shipped_campaign(config: dict, results: Path, campaign_log: Path | None) -> 
 
 
 def overhead(config_path: Path, results: Path, key: str) -> list[str]:
-    config = load_config(config_path)
+    config = load_workflow_config(config_path)
     stop = read_json(results / "drops" / f"rho_{key}" / "stop.json")
     bed = read_json(results / "bed" / "bed.json")
     atom_steps = stop["steps"] * (bed["grain_count"] + 1)
@@ -156,7 +156,7 @@ def postprocess(config_path: Path, results: Path) -> list[str]:
 
 def reduced() -> list[str]:
     config_path = REPO / "config" / "reduced.yaml"
-    config = load_config(config_path)
+    config = load_workflow_config(config_path)
     with tempfile.TemporaryDirectory(prefix="bench-") as work:
         wall = snakemake(Path(work), "-j2", configfile=config_path)
     return [f"reduced bed from scratch ({config['bed']['grain_count']} grains, {config['campaign']['size']} drops, "
@@ -166,12 +166,12 @@ def reduced() -> list[str]:
 def scaling(config_path: Path, beds: list[tuple[Path, Path]], ranks: list[int]) -> list[str]:
     """One block of a drop per (bed, ranks); beds are (bed folder, config file that made it)."""
     lines = ["scaling (one 50 ms block of a rho 45 drop; loop rate of LIGGGHTS itself)"]
-    shipped = pd.read_csv(Path(load_config(config_path)["results_dir"]) / "benchmarks" / "drop_costs.csv")
+    shipped = pd.read_csv(Path(load_workflow_config(config_path)["results_dir"]) / "benchmarks" / "drop_costs.csv")
     mean_simulated_s = float(shipped["physical_time_s"].mean())
     for bed_dir, bed_config in beds:
         meta = read_json(bed_dir / "bed.json")
         for n in ranks:
-            config = load_config(bed_config)
+            config = load_workflow_config(bed_config)
             config["drop"]["max_blocks"] = 1
             if n > 1:
                 # mpi_ranks has no schema default (absent = serial): ask the schema, not the config.
@@ -231,8 +231,8 @@ def paths(config_path: Path, results: Path, blocks: int, densities=(10.0, 27.5, 
     bed = results / "bed"
     meta = read_json(bed / "bed.json")
     costs_table = pd.read_csv(results / "benchmarks" / "drop_costs.csv", dtype={"density_key": str})
-    configs = {"per-contact": load_config(config_path, overrides=PER_CONTACT_PATH),
-               "fast": load_config(config_path, overrides=FAST_PATH)}
+    configs = {"per-contact": load_workflow_config(config_path, overrides=PER_CONTACT_PATH),
+               "fast": load_workflow_config(config_path, overrides=FAST_PATH)}
     for path, config in configs.items():
         config["drop"]["max_blocks"] = max(blocks, 2) if liggghts.shared_free_fall(config) else blocks
     with tempfile.TemporaryDirectory(prefix="bench-") as work:
@@ -280,7 +280,7 @@ def main(argv=None) -> None:
     parser.add_argument("--ranks", nargs="+", type=int, default=[1, 2])
     parser.add_argument("--path-blocks", type=int, default=2, help="blocks of each drop of the paths part")
     args = parser.parse_args(argv)
-    config = load_config(args.configfile)
+    config = load_workflow_config(args.configfile)
     results = Path(config["results_dir"])
     log = args.campaign_log or max((results / "logs").glob("campaign-*.log"), default=None,
                                    key=lambda p: p.stat().st_mtime)
@@ -305,7 +305,7 @@ def main(argv=None) -> None:
     part("reduced", reduced)
     if args.beds is None:
         reduced_config = REPO / "config" / "reduced.yaml"
-        reduced_bed = Path(load_config(reduced_config)["results_dir"]) / "bed"
+        reduced_bed = Path(load_workflow_config(reduced_config)["results_dir"]) / "bed"
         beds = ([(reduced_bed, reduced_config)] if (reduced_bed / "bed.json").exists() else []) + \
             [(results / "bed", args.configfile)]
     else:

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.analysis import dataset  # noqa: E402
 from penetration.analysis import trajectory  # noqa: E402
-from penetration.config import load_config  # noqa: E402
+from penetration.config import load_workflow_config  # noqa: E402
 from penetration.runtime import read_json  # noqa: E402
 
 
@@ -26,7 +26,7 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--configfile", default="config.yaml")
     args = parser.parse_args(argv)
-    config = load_config(args.configfile)
+    config = load_workflow_config(args.configfile)
     results = Path(config["results_dir"])
     stops = sorted(results.glob("drops/rho_*/stop.json"))
     keys = [dataset.density_key_of_path(p) for p in stops]

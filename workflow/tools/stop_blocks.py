@@ -20,7 +20,7 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from penetration.config import drop_stage, load_config  # noqa: E402
+from penetration.config import drop_stage, load_workflow_config  # noqa: E402
 
 
 def stop_time_s(table: pd.DataFrame, block_s: float, stop_speed_m_s: float, output_interval_s: float) -> float:
@@ -40,7 +40,7 @@ def main(argv=None) -> None:
     parser.add_argument("--configfile", type=Path, default=Path("config.yaml"))
     parser.add_argument("--blocks-ms", type=float, nargs="+", default=[25.0, 10.0])
     args = parser.parse_args(argv)
-    config = drop_stage(load_config(args.configfile))
+    config = drop_stage(load_workflow_config(args.configfile))
     results = Path(config["results_dir"])
     drops = pd.read_csv(results / "dataset" / "drops.csv", dtype={"density_key": str})
     interval, stop_speed = config["simulation"]["output_interval_s"], config["drop"]["stop_speed_m_s"]

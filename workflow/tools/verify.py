@@ -21,7 +21,7 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from penetration.operations import verify  # noqa: E402
-from penetration.config import ConfigError, load_config  # noqa: E402
+from penetration.config import ConfigError, load_workflow_config  # noqa: E402
 from penetration.runtime import RECORD_NAME, MalformedFileError  # noqa: E402
 from penetration.study import drop_config, load_study, plan, study_path  # noqa: E402
 
@@ -29,8 +29,11 @@ from penetration.study import drop_config, load_study, plan, study_path  # noqa:
 def candidates(config: dict, results: Path, study: str | None) -> dict[str, dict]:
     """Drop name -> where it is (folder, bed folder under results), the config it ran with and
     its density: the campaign's drops, or those of the study."""
-    keys = pd.read_csv(results / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"].tolist()
     if study is None:
+        densities = results / "campaign" / "densities.csv"
+        if not densities.exists():
+            return {}  # no campaign has run under this results folder
+        keys = pd.read_csv(densities, dtype={"density_key": str})["density_key"].tolist()
         return {k: {"folder": f"drops/rho_{k}", "bed": "bed", "config": config, "density": None} for k in keys}
     loaded = load_study(study_path(study), config)
     return {p.drop.key: {"folder": p.folder, "bed": p.bed_folder, "config": drop_config(loaded, p.drop),
@@ -45,9 +48,9 @@ def main(argv=None) -> int:
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--study", default=None, help="draw the drops from this study (name or study file)")
     args = parser.parse_args(argv)
-    config = load_config(args.configfile)
-    results = Path(config["results_dir"])
     try:
+        config = load_workflow_config(args.configfile)
+        results = Path(config["results_dir"])
         drops = candidates(config, results, args.study)
     except ConfigError as error:
         print(f"verify: {error}", file=sys.stderr)
