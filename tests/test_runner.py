@@ -98,3 +98,11 @@ def test_a_run_that_ends_early_on_a_full_disk_says_so(tmp_path, monkeypatch):
     monkeypatch.setattr(liggghts.shutil, "disk_usage", lambda path: usage)
     with pytest.raises(liggghts.LiggghtsError, match=rf"without printing DROP_STOP; no space left on device: {tmp_path} \(2.0 MiB free\)"):
         liggghts._marker("", "DROP_STOP", tmp_path / "drop.log")
+
+
+def test_a_run_whose_spheres_left_the_plane_is_refused_naming_it(tmp_path):
+    # decks/common.in holds nothing at z = 0 but the symmetry of the forces: the runner checks.
+    liggghts.check_in_plane(0.0, "drop rho = 27.5 kg/m^3", tmp_path / "log")
+    with pytest.raises(liggghts.LiggghtsError, match=r"^drop rho = 27.5 kg/m\^3: the spheres' z spread over 1e-12 m"):
+        liggghts.check_in_plane(1e-12, "drop rho = 27.5 kg/m^3", tmp_path / "log")
+    assert "DROP_DONE z_extent ${z_extent}" in (liggghts.DECKS_DIR / "in.drop").read_text()

@@ -342,6 +342,14 @@ def _marker(log_text: str, name: str, log_path: Path) -> dict[str, str]:
     return found[-1]
 
 
+def check_in_plane(z_extent_m: float, what: str, log_path: Path) -> None:
+    """Refuse a run whose spheres left the plane z = 0 (decks/common.in: nothing holds them
+    there but the symmetry of the forces, so a contact law or wall with a z part would)."""
+    if z_extent_m != 0.0:
+        raise LiggghtsError(f"{what}: the spheres' z spread over {z_extent_m!r} m, not 0: the run left the "
+                            f"plane z = 0 (quasi-2D); see {log_path}")
+
+
 def clear_stale_run_folders(outdir: Path, prefix: str) -> list[Path]:
     """Remove the private run folders (.drop-*, .settle-*) that killed runs left in `outdir`.
 
@@ -450,6 +458,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
         grains = dumps.snapshot_table(frame)
         if len(grains) != bed["grain_count"]:
             raise LiggghtsError(f"settled bed has {len(grains)} grains, expected {bed['grain_count']}")
+        check_in_plane(float(frame["z"].max() - frame["z"].min()), "settle", log_path)
         speeds = np.hypot(frame["vx"], frame["vy"])
         meta = bed_metadata(grains, bed["box_x_m"]) | _timestep_fractions(result.log_text, config, log_path) | {
             "kinetic_energy_J": float(stages[-1]["ke"]),
@@ -641,7 +650,7 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
                      | {"stage": 1, "free_fall_steps": steps, "free_fall_restart_file": tmp / "free_fall.restart"})
         result = run_deck(command, DECKS_DIR / "in.drop", variables, Path(log_path).resolve(), tmp)
         _marker(result.log_text, "DROP_FREE_FALL", log_path)
-        _marker(result.log_text, "DROP_DONE", log_path)
+        check_in_plane(float(_marker(result.log_text, "DROP_DONE", log_path)["z_extent"]), "free fall", log_path)
         rows = raw_rows(tmp / "trajectory.txt")
         fall = y0 - 0.5 * sim["gravity_m_s2"] * rows[:, 1] ** 2
         if rows[-1, 0] != steps or np.abs(rows[:, 3] - fall).max() > FREE_FALL_TOLERANCE_M:
@@ -718,7 +727,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             _join_free_fall(Path(free_fall_folder), tmp, counts)
         intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
         stop = _marker(result.log_text, "DROP_STOP", log_path)
-        _marker(result.log_text, "DROP_DONE", log_path)
+        check_in_plane(float(_marker(result.log_text, "DROP_DONE", log_path)["z_extent"]),
+                       f"drop rho = {density_kg_m3:g} kg/m^3", log_path)
         expected_mass = density_kg_m3 * 4.0 / 3.0 * math.pi * radius**3
         mass = float(intruder["mass"])
         if int(intruder["count"]) != 1 or not math.isclose(mass, expected_mass, rel_tol=1e-9):
