@@ -7,7 +7,7 @@ JOBS ?= 2
 CONFIG ?= config.yaml
 REDUCED := config/reduced.yaml
 INDEPENDENT := config/independent_beds.yaml
-APT_PACKAGES := liggghts latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
+APT_PACKAGES := liggghts lammps latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
                 texlive-fonts-recommended poppler-utils coreutils procps \
                 openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
@@ -25,7 +25,7 @@ all: setup config-file ## Full campaign on config.yaml (settle, 100 drops, model
 help: ## This list
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
 
-setup: apt venv ## Install Debian packages (LIGGGHTS, TeX) and the pinned Python environment in .venv
+setup: apt venv ## Install Debian packages (LIGGGHTS, LAMMPS, TeX) and the pinned Python environment in .venv
 	@echo ">> set-up complete"
 
 apt:
