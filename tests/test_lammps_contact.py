@@ -1,5 +1,6 @@
 """LIGGGHTS's Hooke table as LAMMPS commands (penetration/simulation/lammps_contact.py), read back
-by hand: every pair of particle types once, each value the table's double, the walls per type."""
+by hand: every pair of particle types once, each value the table's double, the walls per type;
+and the LAMMPS drop's trajectory rows made LIGGGHTS's (penetration/simulation/lammps.py)."""
 import re
 
 import numpy as np
@@ -46,3 +47,15 @@ def test_each_particle_type_meets_each_wall_with_its_own_constants():
         assert kt == kn
     # The intruder's wall contact is stiffer than a grain's: its mass enters kn.
     assert float(LAW.search(fixes[-1]).group(1)) > float(LAW.search(fixes[0]).group(1))
+
+
+def test_the_rows_lammps_prints_again_at_each_runs_setup_are_kept_once():
+    from penetration.simulation import lammps
+    text = ("step time x y vx vy omega\n0 0 0.05 0.11799568918227299 0 0 0\n# Fix print output for fix trajectory\n"
+            "0 0 0.05 0.117995689182273 0 0 0\n500 0.0005 0.05 0.1179 0 -0.0049 0\n"
+            "1000 0.001 0.05 0.1178 0 -0.0098 0\n1000 0.001 0.05 0.1178 0 -0.0098 0\n1500 0.0015 0.05 0.1177 0 -0.0147 0\n")
+    kept = lammps.without_setup_rows(text).splitlines()
+    # The deck's own t = 0 row (every digit of the release point) and each later step once, in order.
+    assert kept == ["step time x y vx vy omega", "0 0 0.05 0.11799568918227299 0 0 0",
+                    "# Fix print output for fix trajectory", "500 0.0005 0.05 0.1179 0 -0.0049 0",
+                    "1000 0.001 0.05 0.1178 0 -0.0098 0", "1500 0.0015 0.05 0.1177 0 -0.0147 0"]

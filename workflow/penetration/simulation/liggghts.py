@@ -219,9 +219,11 @@ def _snapshot_decks(deck: Path, variables: dict[str, object], workdir: Path) -> 
     """
     workdir = Path(workdir)
     copies = {}
-    for path in [Path(deck), *(v for v in variables.values() if isinstance(v, Path) and v.parent == DECKS_DIR)]:
+    for path in [Path(deck), *(v for v in variables.values() if isinstance(v, Path) and v.is_relative_to(DECKS_DIR))]:
         if path not in copies:
-            copies[path] = workdir / f"deck.{path.name}"
+            # decks/in.drop -> deck.in.drop, decks/lammps/in.drop -> deck.lammps.in.drop
+            parts = path.relative_to(DECKS_DIR).parts if path.is_relative_to(DECKS_DIR) else (path.name,)
+            copies[path] = workdir / f"deck.{'.'.join(parts)}"
             shutil.copyfile(path, copies[path])
     return copies[Path(deck)], {k: copies.get(v, v) if isinstance(v, Path) else v for k, v in variables.items()}
 
@@ -289,7 +291,8 @@ def run_deck(executable: str | list[str], deck: Path, variables: dict[str, objec
     """
     command = [executable] if isinstance(executable, str) else list(executable)
     if shutil.which(command[-1]) is None:
-        raise LiggghtsError(f"LIGGGHTS executable {command[-1]!r} not found (install Debian's 'liggghts')")
+        package = "lammps" if Path(command[-1]).name == "lmp" else "liggghts"
+        raise LiggghtsError(f"executable {command[-1]!r} not found (install Debian's {package!r}: make setup)")
     deck, variables = _snapshot_decks(deck, variables, workdir)
     args = deck_command(command, deck, variables, log_path)
     screen_path = log_path.with_suffix(log_path.suffix + ".screen")
@@ -317,7 +320,7 @@ def run_deck(executable: str | list[str], deck: Path, variables: dict[str, objec
     error = dumps.last_error(log_text) or dumps.last_error(screen_text)
     if returncode != 0 or error:
         detail = error or _last_message(screen_text)
-        raise LiggghtsError(f"LIGGGHTS failed on {deck.name} (exit code {returncode}): {detail}; see {log_path}"
+        raise LiggghtsError(f"{Path(command[-1]).name} failed on {deck.name} (exit code {returncode}): {detail}; see {log_path}"
                             f"{disk_hint(log_path.parent)}")
     return RunResult(log_text=log_text, wall_time_s=wall, cpu_time_s=process.cpu_time_s)
 
