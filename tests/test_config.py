@@ -195,3 +195,27 @@ def test_a_config_file_loads_for_the_tools_as_snakemake_merges_it(tmp_path):
     assert merged == workflow_config({"results_dir": "elsewhere", "drop": {"max_blocks": 9, "stop_speed_m_s": 0.02}})
     with pytest.raises(ConfigError):
         load_config(overlay)  # an overlay is not a config on its own
+
+
+def test_the_lammps_campaign_drops_on_the_campaigns_own_bed_and_refuses_what_lammps_cannot_do():
+    from penetration.simulation import engines, identity
+    campaign, on_lammps = load_workflow_config("config.yaml"), load_workflow_config("config/lammps.yaml")
+    # The same settle (the bed LIGGGHTS settles, seeded: the shipped one), other drops, read from
+    # the bed brought into LAMMPS.
+    assert identity.settle_settings(on_lammps) == identity.settle_settings(campaign)
+    assert identity.drop_settings(on_lammps) != identity.drop_settings(campaign)
+    assert engines.drop_bed_folder("bed", on_lammps) == "bed/lammps"
+    assert engines.drop_bed_folder("beds/bed_003", campaign) == "beds/bed_003"
+    settled = load_workflow_config("config/lammps.yaml", overrides={"bed": {"settled_by": "lammps"}})
+    assert engines.drop_bed_folder("bed", settled) == "bed"
+    assert identity.settle_settings(settled) != identity.settle_settings(campaign)
+    # Written out at its default, the engine leaves every shipped drop's settings as they are.
+    assert identity.drop_settings(workflow_config({"simulation": {"engine": "liggghts"}})) == \
+        identity.drop_settings(workflow_config({}))
+    with pytest.raises(ConfigError, match="'simulation.engine' \\(lammps\\) and 'drop.shared_free_fall'"):
+        workflow_config({"simulation": {"engine": "lammps"}})  # config.yaml shares the fall
+    with pytest.raises(ConfigError, match="'bed.settled_by' \\(lammps\\) and 'simulation.engine'"):
+        workflow_config({"bed": {"settled_by": "lammps"}})
+    with pytest.raises(ConfigError, match="'liggghts.mpi_ranks'"):
+        workflow_config({"simulation": {"engine": "lammps"}, "drop": {"shared_free_fall": False},
+                         "liggghts": {"mpi_ranks": 2, "mpirun": "mpirun"}})

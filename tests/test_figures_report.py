@@ -323,7 +323,7 @@ def _words(text: str) -> str:
 
 # A macro value may be a label of a few words; the simulation code's version banner is data.
 LABEL_WORDS = 3
-BANNERS = {"BedLiggghtsVersion"}
+BANNERS = {"BedCodeVersion", "BedSourceCodeVersion", "DropCodeVersion"}
 
 
 def test_generated_files_hold_no_prose(full_tree, reduced_tree):

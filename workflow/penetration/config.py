@@ -220,6 +220,17 @@ def check_consistency(config: dict) -> None:
         unknown = [column for column in columns if column not in FEATURE_COLUMNS]
         _require(not unknown, f"config key 'models.subsets.{name}': {unknown} are not features "
                               f"(registered: {', '.join(FEATURE_COLUMNS)})")
+    # The LAMMPS drops (simulation.engine) run on one rank, each with its own fall, on a bed
+    # LIGGGHTS settled and LAMMPS took over, or LAMMPS settled itself.
+    if config_value(config, "simulation.engine") == "lammps":
+        _require(not drop.get("shared_free_fall"),
+                 "config keys 'simulation.engine' (lammps) and 'drop.shared_free_fall': a LAMMPS drop falls on its own; "
+                 "set drop.shared_free_fall: false")
+        _require(config.get("liggghts", {}).get("mpi_ranks", 1) == 1,
+                 "config keys 'simulation.engine' (lammps) and 'liggghts.mpi_ranks': LAMMPS drops run on one rank")
+    _require(config_value(config, "bed.settled_by") == "liggghts" or config_value(config, "simulation.engine") == "lammps",
+             "config keys 'bed.settled_by' (lammps) and 'simulation.engine': a bed LAMMPS settled is for LAMMPS drops "
+             "(LIGGGHTS cannot read it yet); set simulation.engine: lammps")
     # A drop resumed from the shared free fall ends its first block without the stop test.
     _require(not drop.get("shared_free_fall") or drop["max_blocks"] >= 2,
              f"config keys 'drop.shared_free_fall' and 'drop.max_blocks' ({drop['max_blocks']}): a shared free fall "

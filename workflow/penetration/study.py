@@ -406,6 +406,10 @@ def plan(study: Study, campaign_config: dict, campaign_keys=None) -> list[Planne
 
     def place(drop: StudyDrop) -> PlannedDrop:
         config = drop_config(study, drop)
+        if config_value(config, "simulation.engine") != "liggghts":
+            # Its bed (<bed>/lammps, rule import_bed) and store drop are not wired for studies yet.
+            raise ConfigError(f"study {study.name}: config key 'simulation.engine' ({config_value(config, 'simulation.engine')}) "
+                              f"in a study is not supported yet; run a LAMMPS campaign (config/lammps.yaml) instead")
         settings, bed_settings = identity.drop_settings(config), identity.settle_settings(config)
         key = density_key(drop.density_kg_m3)
         on_campaign_bed = shared_bed and bed_settings == campaign_bed

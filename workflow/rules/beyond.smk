@@ -62,7 +62,7 @@ rule kd_profiles:
     input:
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         trajectories=CAMPAIGN_TRAJECTORIES,
         code=script_code("kd_profiles"),
     output:
@@ -84,7 +84,7 @@ rule kd_baseline:
         profiles=rules.kd_profiles.output.profiles,
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         metrics=f"{MAIN_MODELS_DIR}/metrics.json",
         predictions=f"{MAIN_MODELS_DIR}/predictions.csv",
         code=script_code("kd_baseline"),
@@ -109,8 +109,8 @@ rule extrapolation_dataset:
         trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=EXTRA_KEYS),
         stops=expand(rules.drop.output.stop, density_key=EXTRA_KEYS),
         # The extra drops fall on bed 0 (penetration/simulation/beds.py).
-        grains=f"{RESULTS}/{BED_DIRS[0]}/grains.csv",
-        bed=f"{RESULTS}/{BED_DIRS[0]}/bed.json",
+        grains=f"{RESULTS}/{DROP_BED_DIRS[0]}/grains.csv",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         code=script_code("extrapolation_dataset"),
     output:
         drops=f"{BEYOND}/extrapolation/dataset/drops.csv",
@@ -133,7 +133,7 @@ rule extrapolation:
         profiles=rules.kd_profiles.output.profiles,
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         metrics=f"{MAIN_MODELS_DIR}/metrics.json",
         extra_drops=rules.extrapolation_dataset.output.drops,
         extra_features=rules.extrapolation_dataset.output.features,
@@ -177,7 +177,7 @@ rule repeated_kfold:
         profiles=rules.kd_profiles.output.profiles,
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         metrics=f"{MAIN_MODELS_DIR}/metrics.json",
         code=script_code("repeated_kfold"),
     output:
@@ -201,7 +201,7 @@ rule learning_curve:
         profiles=rules.kd_profiles.output.profiles,
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         metrics=f"{MAIN_MODELS_DIR}/metrics.json",
         code=script_code("learning_curve"),
     output:

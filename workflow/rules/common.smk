@@ -21,7 +21,7 @@ from penetration.simulation.campaign import DENSITY_KEY_PATTERN, campaign_table
 from penetration.simulation.cluster import simulation_resources
 from penetration.simulation.liggghts import shared_free_fall
 from penetration.config import check_consistency, normalise_execution_keys
-from penetration.simulation import identity
+from penetration.simulation import engines, identity
 from penetration.simulation.identity import canonical
 from penetration.config import validate as validate_config
 
@@ -48,6 +48,10 @@ BED_COUNT = int(CAMPAIGN["bed_id"].max()) + 1
 # Folders of the settled beds under RESULTS ("bed" for the paper's shared bed).
 BED_DIRS = [bed_dir(k, BED_COUNT) for k in range(BED_COUNT)]
 BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
+# Folders of the beds the drops read (penetration/simulation/engines.py): the settled beds, or,
+# for LAMMPS drops on LIGGGHTS beds, those beds brought into LAMMPS (<bed>/lammps, rule import_bed).
+DROP_BED_DIRS = [engines.drop_bed_folder(folder, config) for folder in BED_DIRS]
+ENGINE = engines.engine(config)
 
 
 def refuse_damaged_bed(folder):
@@ -127,8 +131,29 @@ def bed_of_drop(wildcards):
 
 
 def drop_bed_file(name):
-    """Input function of the drop rule: one file of the bed the drop falls on."""
-    return lambda wildcards: f"{RESULTS}/{bed_of_drop(wildcards)}/{name}"
+    """Input function of the drop rule: one file of the bed the drop falls on (as its engine reads it)."""
+    return lambda wildcards: f"{RESULTS}/{engines.drop_bed_folder(bed_of_drop(wildcards), config)}/{name}"
+
+
+# The decks each engine's settle and drop read: a change of one engine's decks reruns its runs only.
+LIGGGHTS_SETTLE_DECKS = [DECKS / "in.settle", DECKS / "common.in", DECKS / "contact_hooke.in"]
+LIGGGHTS_DROP_DECKS = [
+    DECKS / "in.drop",
+    DECKS / "common.in",
+    DECKS / "contact_hooke.in",
+    DECKS / "contact_hooke_table.in",
+]
+LAMMPS_SETTLE_DECKS = [DECKS / "lammps" / "in.settle", DECKS / "lammps" / "common.in"]
+LAMMPS_IMPORT_DECKS = [DECKS / "lammps" / "export_liggghts_bed.in", *LAMMPS_SETTLE_DECKS]
+LAMMPS_DROP_DECKS = [DECKS / "lammps" / "in.drop", DECKS / "lammps" / "common.in"]
+
+
+def settle_decks(settings):
+    return LAMMPS_SETTLE_DECKS if engines.settled_by(settings) == "lammps" else LIGGGHTS_SETTLE_DECKS
+
+
+def drop_decks(settings):
+    return LAMMPS_DROP_DECKS if engines.engine(settings) == "lammps" else LIGGGHTS_DROP_DECKS
 
 
 def script_code(name):

@@ -24,8 +24,8 @@ rule parse_trajectory:
 rule build_dataset:
     input:
         campaign=rules.sample_densities.output.table,
-        grains=expand(f"{RESULTS}/{{bed_dir}}/grains.csv", bed_dir=BED_DIRS),
-        beds=expand(f"{RESULTS}/{{bed_dir}}/bed.json", bed_dir=BED_DIRS),
+        grains=[f"{RESULTS}/{folder}/grains.csv" for folder in DROP_BED_DIRS],
+        beds=[f"{RESULTS}/{folder}/bed.json" for folder in DROP_BED_DIRS],
         trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=DENSITY_KEYS),
         stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
         code=script_code("build_dataset"),

@@ -41,7 +41,7 @@ rule tex_inputs:
         sweep=f"{RESULTS}/models/sweep.csv",
         drops=f"{RESULTS}/dataset/drops.csv",
         features=f"{RESULTS}/dataset/features.csv",
-        bed=f"{RESULTS}/bed/bed.json",
+        bed=f"{RESULTS}/{DROP_BED_DIRS[0]}/bed.json",
         stops=expand(f"{RESULTS}/drops/rho_{{density_key}}/stop.json", density_key=DENSITY_KEYS),
         code=script_code("tex_inputs"),
     output:

@@ -21,9 +21,7 @@ rule sample_densities:
 rule settle_bed:
     # One rule for every bed: {bed_dir} is "bed" (the paper's shared bed) or "beds/bed_NNN".
     input:
-        deck=DECKS / "in.settle",
-        common=DECKS / "common.in",
-        contact_law=DECKS / "contact_hooke.in",
+        decks=settle_decks(config),
         code=script_code("settle_bed"),
     output:
         restart=f"{RESULTS}/{{bed_dir}}/bed.restart",
@@ -49,9 +47,7 @@ rule drop:
         restart=drop_bed_file("bed.restart"),
         grains=drop_bed_file("grains.csv"),
         meta=drop_bed_file("bed.json"),
-        deck=DECKS / "in.drop",
-        common=DECKS / "common.in",
-        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        decks=drop_decks(config),
         free_fall=lambda wildcards: CAMPAIGN_FREE_FALLS[bed_of_drop(wildcards)],
         code=script_code("drop"),
     output:
@@ -74,6 +70,35 @@ rule drop:
         settings=identity.drop_settings(config),
     script:
         "../scripts/drop.py"
+
+
+rule import_bed:
+    # A bed LIGGGHTS settled, brought into LAMMPS for LAMMPS drops (simulation.engine lammps,
+    # bed.settled_by liggghts): exported with every digit and at rest in LAMMPS again.
+    input:
+        restart=f"{RESULTS}/{{bed_folder}}/bed.restart",
+        meta=f"{RESULTS}/{{bed_folder}}/bed.json",
+        integrity=f"{RESULTS}/{{bed_folder}}/integrity.json",
+        decks=LAMMPS_IMPORT_DECKS,
+        code=script_code("import_bed"),
+    output:
+        restart=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/bed.restart",
+        grains=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/grains.csv",
+        meta=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/bed.json",
+        integrity=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/integrity.json",
+    log:
+        lammps=f"{RESULTS}/logs/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.log",
+        runner=f"{RESULTS}/logs/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.tsv"
+    wildcard_constraints:
+        bed_folder=f"{BED_DIR_PATTERN}|store/beds/{identity.DIGEST_PATTERN}",
+    resources:
+        **simulation_resources(config, "settle"),
+    params:
+        settings=identity.settle_settings(config),
+    script:
+        "../scripts/import_bed.py"
 
 
 rule free_fall:
@@ -122,6 +147,7 @@ rule campaign_costs:
         stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
         benchmarks=expand(f"{RESULTS}/benchmarks/drops/rho_{{density_key}}.tsv", density_key=DENSITY_KEYS),
         settle_benchmarks=expand(f"{RESULTS}/benchmarks/{{bed_dir}}/settle.tsv", bed_dir=BED_DIRS),
+        # The settles' records (a bed brought into LAMMPS costs a few seconds more, not counted).
         beds=expand(f"{RESULTS}/{{bed_dir}}/bed.json", bed_dir=BED_DIRS),
         # The shared free falls' records, beside their integrity records (none without them).
         free_falls=[

@@ -60,6 +60,8 @@ properties:
       ke_threshold_paper_J: {type: number, exclusiveMinimum: 0, description: "the paper's settled criterion KE_total < 1e-9 J"}
       ke_threshold_rest_J: {type: number, exclusiveMinimum: 0, description: "settling goes on until KE_total < this, so the bed is static"}
       check_interval_s: {type: number, exclusiveMinimum: 0, description: how often the kinetic energy is checked}
+      # No schema default: absent is liggghts, how every bed was settled before 2026-12-21.
+      settled_by: {enum: [liggghts, lammps], description: "the engine that settles the bed; liggghts (or absent): LIGGGHTS's settle (decks/in.settle), and under simulation.engine lammps that bed brought into LAMMPS with every digit and at rest there again (<bed>/lammps/, rule import_bed), so that the two engines' drops fall on the same grains; lammps: grains inserted at random (seeded by bed.seed) and settled in LAMMPS by the same criteria (decks/lammps/in.settle), only with simulation.engine lammps"}
       max_settle_time_s: {type: number, exclusiveMinimum: 0, description: safety cap; reaching it fails the settle}
   material:
     type: object
@@ -86,6 +88,8 @@ properties:
       timestep_limit_rayleigh_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "largest dt / Rayleigh time of the smallest grain; checked before any job and warned by fix check/timestep/gran"}
       timestep_limit_hertz_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "dt / Hertz time above which fix check/timestep/gran warns"}
       timestep_check_interval_s: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: interval of fix check/timestep/gran and thermo output}
+      # No schema default: absent is liggghts, the engine of every drop before 2026-12-21.
+      engine: {enum: [liggghts, lammps], description: "the DEM engine of the drops; liggghts (or absent): Debian's LIGGGHTS in quasi-2D (decks/in.drop); lammps: Debian's LAMMPS in true 2D (decks/lammps/, penetration/simulation/lammps.py) with LIGGGHTS's Hooke constants per pair of atom types, each drop falling on its own (drop.shared_free_fall false) on one rank; the files it writes are the same. bed.settled_by says where its bed comes from"}
   drop:
     type: object
     additionalProperties: false

@@ -1,13 +1,15 @@
-"""Snakemake adapter: settle the bed once with LIGGGHTS (decks/in.settle)."""
+"""Snakemake adapter: settle the bed once, with LIGGGHTS (decks/in.settle) or, for
+bed.settled_by lammps, with LAMMPS (decks/lammps/in.settle)."""
 from pathlib import Path
 
-from penetration.simulation import liggghts
+from penetration.simulation import engines, lammps, liggghts
 from penetration.runtime import logged
 
 
 def main(snakemake):
     with logged(snakemake.log.runner) as log:
-        meta = liggghts.settle(
+        settle = lammps.settle if engines.settled_by(snakemake.params.settings) == "lammps" else liggghts.settle
+        meta = settle(
             snakemake.params.settings,
             restart_out=Path(snakemake.output.restart),
             grains_out=Path(snakemake.output.grains),

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from penetration.simulation import identity, liggghts
+from penetration.simulation import engines, identity, lammps, liggghts
 from penetration.runtime import MalformedFileError, file_entry, read_json, read_record, record_differences
 
 COMPARED_FILES = ("trajectory.txt", "blocks.txt", "snapshot_050ms.csv", "snapshot_final.csv")
@@ -65,6 +65,10 @@ def rerun_drop(config: dict, results_dir: Path, key: str, workdir: Path, bed_fol
     bed = Path(results_dir) / bed_folder
     outputs = liggghts.drop_outputs(Path(workdir) / f"rho_{key}")
     density = float(key) if density_kg_m3 is None else density_kg_m3
+    if engines.engine(config) == "lammps":
+        lammps.drop(config, density, Path(results_dir) / engines.drop_bed_folder(bed_folder, config), outputs,
+                    Path(workdir) / "logs" / f"rho_{key}.log")
+        return outputs["stop"].parent
     # A drop that shares its free fall resumes from the shipped one (its own files, recorded).
     fall = (bed / "free_falls" / identity.digest(identity.drop_settings(config))
             if liggghts.shared_free_fall(config) else None)

@@ -455,7 +455,14 @@ def _bed_macros(m: Macros, data: ReportData) -> None:
     m.add("BedSteps", fmt_int(bed["steps"]))
     m.add("BedPhysicalTimeS", tex_number(bed["physical_time_s"], 3))
     m.add("BedWallTimeS", tex_number(bed["wall_time_s"], 0))
-    m.add("BedLiggghtsVersion", tex_escape(bed["liggghts_version"]))
+    # Who settled the bed (bed.json): LIGGGHTS, LAMMPS, or LIGGGHTS and then LAMMPS took it over
+    # (penetration/simulation/lammps.py; its engine_version is LAMMPS's, source_liggghts_version the settle's).
+    m.add("BedCodeVersion", tex_escape(bed.get("liggghts_version") or bed["engine_version"]))
+    m.flag("BedSettledByLammps", bed.get("settled_by") == "lammps")
+    m.flag("BedImported", bed.get("engine") == "lammps" and bed.get("settled_by") == "liggghts")
+    m.add("BedSourceCodeVersion", tex_escape(bed.get("source_liggghts_version", "n/a")))
+    shift = bed.get("max_grain_displacement_m")
+    m.add("BedImportMaxShiftUm", tex_number(shift * 1e6, 1) if shift is not None else "n/a")
     m.add("BoxXMm", fmt_plain(bed["box_x_m"] * MM_PER_M))
     m.add("BoxYMm", fmt_plain(bed["box_y_m"] * MM_PER_M))
     m.add("TimestepS", fmt_sci(bed["timestep_s"]))
@@ -498,8 +505,16 @@ def _drop_macros(m: Macros, data: ReportData) -> None:
     m.add("BlocksRunMax", fmt_int(blocks.max()))
     # How the drops ran (the Methods say which campaign this is): the contact constants from the
     # config, the shared free fall from the stop records (a drop that resumed from one says so).
+    engines = {s.get("engine", "liggghts") for s in stops}
+    if len(engines) != 1:
+        raise ValueError(f"the drops' stop records name more than one engine ({sorted(engines)})")
+    lammps = engines == {"lammps"}
+    m.flag("EngineLammps", lammps)
+    m.add("DropEngine", "LAMMPS" if lammps else "LIGGGHTS")
+    versions = {s.get("engine_version") or s.get("liggghts_version", "unknown") for s in stops}
+    m.add("DropCodeVersion", tex_escape(", ".join(sorted(versions))))
     hooke = data.config.get("liggghts", {}).get("hooke_constants", ABSENT_MEANS["liggghts.hooke_constants"])
-    m.flag("HookeTable", hooke == "per_type_pair")
+    m.flag("HookeTable", hooke == "per_type_pair" and not lammps)
     falls = {s.get("shared_free_fall_steps") for s in stops}
     if len(falls) != 1:
         raise ValueError(f"the drops' stop records disagree on the shared free fall (steps {sorted(map(str, falls))})")

@@ -13,7 +13,8 @@ import json
 SIMULATION_SECTIONS = ("liggghts", "bed", "material", "simulation")
 # Keys that mean this value when absent: a config writes them out or leaves them out alike
 # (config.normalise_execution_keys removes them), so the shipped drops keep their params and digest.
-ABSENT_MEANS = {"liggghts.mpi_ranks": 1, "liggghts.hooke_constants": "per_contact", "drop.shared_free_fall": False}
+ABSENT_MEANS = {"liggghts.mpi_ranks": 1, "liggghts.hooke_constants": "per_contact", "drop.shared_free_fall": False,
+                "simulation.engine": "liggghts", "bed.settled_by": "liggghts"}
 DIGEST_LENGTH = 12
 DIGEST_PATTERN = f"[0-9a-f]{{{DIGEST_LENGTH}}}"
 
@@ -44,9 +45,11 @@ def drop_settings(config: dict) -> dict:
 
 
 def settle_settings(config: dict) -> dict:
-    """Everything a settle reads from the config: not the drops' time step nor how the drops get
-    their contact constants (the settle always derives them per contact), which leave a bed as it is."""
-    return config_sections(config, *SIMULATION_SECTIONS, omit=["simulation.drop_timestep_s", "liggghts.hooke_constants"])
+    """Everything a settle reads from the config: not the drops' time step, how the drops get
+    their contact constants (the settle always derives them per contact) nor the drops' engine
+    (bed.settled_by says who settles), which leave a bed as it is."""
+    return config_sections(config, *SIMULATION_SECTIONS,
+                           omit=["simulation.drop_timestep_s", "liggghts.hooke_constants", "simulation.engine"])
 
 
 def digest(value) -> str:
