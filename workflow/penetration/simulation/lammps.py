@@ -16,7 +16,6 @@ as in LIGGGHTS's table path. SI units throughout.
 """
 from __future__ import annotations
 
-import math
 import shutil
 import tempfile
 from pathlib import Path
@@ -26,7 +25,7 @@ import pandas as pd
 
 from penetration.simulation import contact_table, dumps, lammps_contact, liggghts
 from penetration.simulation.liggghts import DECKS_DIR, LiggghtsError
-from penetration.simulation.records import write_bed_record, write_drop_record
+from penetration.simulation.records import write_bed_record
 from penetration.simulation.steps import drop_stage, step_counts
 from penetration.runtime import atomic_path, check_against_record, read_csv, read_json, write_json
 
@@ -134,10 +133,7 @@ def _settle_data(config: dict, frame: pd.DataFrame, restart_out: Path, grains_ou
     write the bed's restart, grains table and metadata (+ extra(settled frame)), then their record."""
     bed, counts = config["bed"], step_counts(config)
     outdir = Path(restart_out).parent
-    outdir.mkdir(parents=True, exist_ok=True)
-    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-    liggghts.clear_stale_run_folders(outdir, ".settle-")
-    liggghts.clear_records(outdir)
+    liggghts.start_run_folder(outdir, log_path, ".settle-")
     with tempfile.TemporaryDirectory(prefix=".settle-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         types = contact_table.grain_types(frame["radius"], liggghts.size_class_radii(bed))
@@ -252,10 +248,7 @@ def drop(config: dict, density_kg_m3: float, bed_folder: Path, outputs: dict[str
     x0, y0 = liggghts.intruder_release_point(config, bed_meta)
     liggghts.check_release_point(grains, x0, y0, radius, config["bed"]["box_y_m"])
     outdir = Path(outputs["stop"]).parent
-    outdir.mkdir(parents=True, exist_ok=True)
-    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-    liggghts.clear_stale_run_folders(outdir, ".drop-")
-    liggghts.clear_records(outdir)
+    liggghts.start_run_folder(outdir, log_path, ".drop-")
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         variables = _common_variables(config) | write_contact_law(config, density_kg_m3, tmp) | {
@@ -270,44 +263,7 @@ def drop(config: dict, density_kg_m3: float, bed_folder: Path, outputs: dict[str
             "final_snapshot_file": tmp / "final.dump"}
         result = liggghts.run_deck(EXECUTABLE, LAMMPS_DECKS / "in.drop", variables, Path(log_path).resolve(), tmp)
         (tmp / "trajectory.txt").write_text(without_setup_rows((tmp / "trajectory.txt").read_text()))
-        intruder = liggghts._marker(result.log_text, "DROP_INTRUDER", log_path)
-        stop = liggghts._marker(result.log_text, "DROP_STOP", log_path)
         liggghts._marker(result.log_text, "DROP_DONE", log_path)
-        expected_mass = density_kg_m3 * 4.0 / 3.0 * math.pi * radius ** 3
-        mass = float(intruder["mass"])
-        if int(intruder["count"]) != 1 or not math.isclose(mass, expected_mass, rel_tol=1e-9):
-            raise LiggghtsError(f"intruder mass {mass} kg != rho*4/3*pi*R^3 = {expected_mass} kg (sphere masses in 2D)")
-        frames = dict(dumps.read_dump_frames(tmp / "snapshots.dump"))
-        if counts["snapshot_steps"] not in frames:
-            raise LiggghtsError(f"no bed snapshot at step {counts['snapshot_steps']} in the drop's dump")
-        (_, final_frame), = dumps.read_dump_frames(tmp / "final.dump")
-        for frame in (frames[counts["snapshot_steps"]], final_frame):
-            if len(frame) != bed_meta["grain_count"] + 1:
-                raise LiggghtsError(f"atoms lost: {len(frame)} atoms in a snapshot, expected {bed_meta['grain_count'] + 1}")
-        blocks = int(stop["blocks"])
-        record = {
-            "density_kg_m3": float(density_kg_m3),
-            "stop_reason": stop["reason"],
-            "blocks_run": blocks,
-            "last_block_mean_speed_m_s": float(stop["mean_speed"]),
-            "intruder_mass_kg": mass,
-            "intruder_radius_m": radius,
-            "intruder_x0_m": x0,
-            "intruder_y0_m": y0,
-            "steps": blocks * counts["block_steps"],
-            "physical_time_s": blocks * counts["block_steps"] * config["simulation"]["timestep_s"],
-            "timestep_s": config["simulation"]["timestep_s"],
-            "wall_time_s": result.wall_time_s,
-            "cpu_time_s": result.cpu_time_s,
-            "engine": "lammps",
-            "engine_version": lammps_version(result.log_text),
-        }
-        for key, frame in (("snapshot_mid", frames[counts["snapshot_steps"]]), ("snapshot_final", final_frame)):
-            with atomic_path(outputs[key]) as out:
-                dumps.snapshot_table(frame).to_csv(out, index=False, float_format="%.9g")
-        for key, name in (("trajectory", "trajectory.txt"), ("blocks", "blocks.txt")):
-            with atomic_path(outputs[key]) as out:
-                shutil.copyfile(tmp / name, out)
-        write_json(outputs["stop"], record)
-        write_drop_record(outdir)
+        record = liggghts.finish_drop(result, tmp, outputs, config, density_kg_m3, (x0, y0), bed_meta, log_path,
+                                      {"engine": "lammps", "engine_version": lammps_version(result.log_text)})
     return record

@@ -365,6 +365,15 @@ def clear_stale_run_folders(outdir: Path, prefix: str) -> list[Path]:
     return stale
 
 
+def start_run_folder(outdir: Path, log_path: Path, prefix: str) -> None:
+    """Before a job's run: its output folder and its log's exist, no private run folder of a killed
+    run (`prefix`*) is left in it, and the record of what it will replace is gone."""
+    Path(outdir).mkdir(parents=True, exist_ok=True)
+    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+    clear_stale_run_folders(Path(outdir), prefix)
+    clear_records(Path(outdir))
+
+
 def clear_records(outdir: Path) -> None:
     """Remove the integrity record of an earlier run in `outdir` (or the one a plan set aside as
     damaged): this run replaces the files it described, and writes its own record last."""
@@ -422,10 +431,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
     bed = config["bed"]
     counts = step_counts(config)
     outdir = Path(restart_out).parent
-    outdir.mkdir(parents=True, exist_ok=True)
-    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-    clear_stale_run_folders(outdir, ".settle-")
-    clear_records(outdir)
+    start_run_folder(outdir, log_path, ".settle-")
     with tempfile.TemporaryDirectory(prefix=".settle-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         (tmp / "size_classes.in").write_text(size_classes_deck(bed))
@@ -640,10 +646,7 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
     check_release_point(grains, x0, y0, config["drop"]["intruder_radius_m"], config["bed"]["box_y_m"])
     steps = free_fall_steps(config, grains, (x0, y0))
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-    clear_stale_run_folders(folder, ".free_fall-")
-    clear_records(folder)
+    start_run_folder(folder, log_path, ".free_fall-")
     density = config["bed"]["grain_density_kg_m3"]
     with tempfile.TemporaryDirectory(prefix=".free_fall-", dir=folder) as tmp:
         tmp = Path(tmp).resolve()
@@ -710,10 +713,7 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
         raise ValueError("a drop resumes from a free fall exactly when drop.shared_free_fall is set")
     fall = _resumable_free_fall(free_fall_folder, (x0, y0)) if free_fall_folder is not None else None
     outdir = Path(outputs["stop"]).parent
-    outdir.mkdir(parents=True, exist_ok=True)
-    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-    clear_stale_run_folders(outdir, ".drop-")
-    clear_records(outdir)
+    start_run_folder(outdir, log_path, ".drop-")
     with tempfile.TemporaryDirectory(prefix=".drop-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
         command, mpi_variables = launch(config)
@@ -728,50 +728,62 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
                           Path(log_path).resolve(), tmp)
         if fall is not None:
             _join_free_fall(Path(free_fall_folder), tmp, counts)
-        intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
-        stop = _marker(result.log_text, "DROP_STOP", log_path)
         check_in_plane(float(_marker(result.log_text, "DROP_DONE", log_path)["z_extent"]),
                        f"drop rho = {density_kg_m3:g} kg/m^3", log_path)
-        expected_mass = density_kg_m3 * 4.0 / 3.0 * math.pi * radius**3
-        mass = float(intruder["mass"])
-        if int(intruder["count"]) != 1 or not math.isclose(mass, expected_mass, rel_tol=1e-9):
-            raise LiggghtsError(f"intruder mass {mass} kg != rho*4/3*pi*R^3 = {expected_mass} kg")
-        frames = dict(dumps.read_dump_frames(tmp / "snapshots.dump"))
-        if counts["snapshot_steps"] not in frames:
-            raise LiggghtsError(f"no bed snapshot at step {counts['snapshot_steps']} in the drop's dump")
-        (_, final_frame), = dumps.read_dump_frames(tmp / "final.dump")
-        for frame in (frames[counts["snapshot_steps"]], final_frame):
-            if len(frame) != bed_meta["grain_count"] + 1:
-                raise LiggghtsError(f"atoms lost: {len(frame)} atoms in a snapshot, expected {bed_meta['grain_count'] + 1}")
-        blocks = int(stop["blocks"])
-        record = {
-            "density_kg_m3": float(density_kg_m3),
-            "stop_reason": stop["reason"],
-            "blocks_run": blocks,
-            "last_block_mean_speed_m_s": float(stop["mean_speed"]),
-            "intruder_mass_kg": mass,
-            "intruder_radius_m": radius,
-            "intruder_x0_m": x0,
-            "intruder_y0_m": y0,
-            "steps": blocks * counts["block_steps"],
-            "physical_time_s": blocks * counts["block_steps"] * config["simulation"]["timestep_s"],
-            "timestep_s": config["simulation"]["timestep_s"],
-            "wall_time_s": result.wall_time_s,
-            "cpu_time_s": result.cpu_time_s,
-            "liggghts_version": dumps.liggghts_version(result.log_text),
-        } | _timestep_fractions(result.log_text, config, log_path)
+        extra = _timestep_fractions(result.log_text, config, log_path) | {
+            "liggghts_version": dumps.liggghts_version(result.log_text)}
         if fall is not None:
-            record["shared_free_fall_steps"] = fall["steps"]
-        for key, frame in (("snapshot_mid", frames[counts["snapshot_steps"]]), ("snapshot_final", final_frame)):
-            with atomic_path(outputs[key]) as out:
-                dumps.snapshot_table(frame).to_csv(out, index=False, float_format="%.9g")
-        for key, name in (("trajectory", "trajectory.txt"), ("blocks", "blocks.txt")):
-            with atomic_path(outputs[key]) as out:
-                shutil.copyfile(tmp / name, out)
-        write_json(outputs["stop"], record)
-        # Last: the integrity record, whose presence means every output is complete and which
-        # every later reader checks the outputs against.
-        write_drop_record(outdir)
+            extra["shared_free_fall_steps"] = fall["steps"]
+        record = finish_drop(result, tmp, outputs, config, density_kg_m3, (x0, y0), bed_meta, log_path, extra)
+    return record
+
+
+def finish_drop(result: RunResult, workdir: Path, outputs: dict[str, Path], config: dict, density_kg_m3: float,
+                release_point: tuple[float, float], bed_meta: dict, log_path: Path, extra: dict) -> dict:
+    """The end of a drop run of either engine (in its run folder `workdir`): check its markers,
+    the intruder's mass and the snapshots, write its files to `outputs` (the integrity record
+    last, whose presence means every output is complete and which every later reader checks the
+    outputs against) and return its stop record, with the engine's own fields `extra`.
+    config: the drop stage's (steps.drop_stage)."""
+    counts, radius = step_counts(config), config["drop"]["intruder_radius_m"]
+    intruder = _marker(result.log_text, "DROP_INTRUDER", log_path)
+    stop = _marker(result.log_text, "DROP_STOP", log_path)
+    expected_mass = density_kg_m3 * 4.0 / 3.0 * math.pi * radius**3
+    mass = float(intruder["mass"])
+    if int(intruder["count"]) != 1 or not math.isclose(mass, expected_mass, rel_tol=1e-9):
+        raise LiggghtsError(f"intruder mass {mass} kg != rho*4/3*pi*R^3 = {expected_mass} kg")
+    frames = dict(dumps.read_dump_frames(workdir / "snapshots.dump"))
+    if counts["snapshot_steps"] not in frames:
+        raise LiggghtsError(f"no bed snapshot at step {counts['snapshot_steps']} in the drop's dump")
+    (_, final_frame), = dumps.read_dump_frames(workdir / "final.dump")
+    for frame in (frames[counts["snapshot_steps"]], final_frame):
+        if len(frame) != bed_meta["grain_count"] + 1:
+            raise LiggghtsError(f"atoms lost: {len(frame)} atoms in a snapshot, expected {bed_meta['grain_count'] + 1}")
+    blocks = int(stop["blocks"])
+    x0, y0 = release_point
+    record = {
+        "density_kg_m3": float(density_kg_m3),
+        "stop_reason": stop["reason"],
+        "blocks_run": blocks,
+        "last_block_mean_speed_m_s": float(stop["mean_speed"]),
+        "intruder_mass_kg": mass,
+        "intruder_radius_m": radius,
+        "intruder_x0_m": x0,
+        "intruder_y0_m": y0,
+        "steps": blocks * counts["block_steps"],
+        "physical_time_s": blocks * counts["block_steps"] * config["simulation"]["timestep_s"],
+        "timestep_s": config["simulation"]["timestep_s"],
+        "wall_time_s": result.wall_time_s,
+        "cpu_time_s": result.cpu_time_s,
+    } | extra
+    for key, frame in (("snapshot_mid", frames[counts["snapshot_steps"]]), ("snapshot_final", final_frame)):
+        with atomic_path(outputs[key]) as out:
+            dumps.snapshot_table(frame).to_csv(out, index=False, float_format="%.9g")
+    for key, name in (("trajectory", "trajectory.txt"), ("blocks", "blocks.txt")):
+        with atomic_path(outputs[key]) as out:
+            shutil.copyfile(workdir / name, out)
+    write_json(outputs["stop"], record)
+    write_drop_record(Path(outputs["stop"]).parent)
     return record
 
 
