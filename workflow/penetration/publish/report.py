@@ -513,6 +513,8 @@ def _drop_macros(m: Macros, data: ReportData) -> None:
     m.add("DropEngine", "LAMMPS" if lammps else "LIGGGHTS")
     versions = {s.get("engine_version") or s.get("liggghts_version", "unknown") for s in stops}
     m.add("DropCodeVersion", tex_escape(", ".join(sorted(versions))))
+    # The settle's code is the drops' (one line in the metadata table), or the drops ran elsewhere.
+    m.flag("DropCodeIsBedCode", versions == {data.bed.get("liggghts_version")})
     hooke = data.config.get("liggghts", {}).get("hooke_constants", ABSENT_MEANS["liggghts.hooke_constants"])
     m.flag("HookeTable", hooke == "per_type_pair" and not lammps)
     falls = {s.get("shared_free_fall_steps") for s in stops}
