@@ -356,3 +356,11 @@ def test_a_true_or_false_key_takes_true_and_false_as_levels(tmp_path):
     with pytest.raises(ConfigError, match="'drop.shared_free_fall' takes true or false"):
         load_study(study_file(tmp_path, "bad", factors=[{**fall, "values": [0, 1]}, DENSITY]))
     assert study_comparison.as_level("True") is True and display_level(True, "drop.shared_free_fall") == "true"
+
+
+def test_the_engine_as_a_study_factor_is_refused_naming_the_key_until_its_beds_are_wired(tmp_path):
+    path = study_file(tmp_path, base={"drop": {"shared_free_fall": False}},
+                      factors=[{"key": "simulation.engine", "label": "engine", "values": ["liggghts", "lammps"]},
+                               {"key": "density_kg_m3", "label": "rho", "values": [20.0]}])
+    with pytest.raises(ConfigError, match="study toy: config key 'simulation.engine' \\(lammps\\) in a study"):
+        plan(load_study(path), CAMPAIGN)
