@@ -1,7 +1,9 @@
 """LAMMPS as the second engine, end to end on the reduced bed: the reduced campaign run by
-Snakemake with simulation.engine lammps (the workflow's own rules, dataset, models and report,
-changed in nothing), against the LIGGGHTS run of conftest.reduced_run on the same bed; and a bed
-of the same statistics settled in LAMMPS from scratch."""
+Snakemake with simulation.engine lammps (the workflow's own rules, dataset, models and report
+numbers, changed in nothing), against the LIGGGHTS run of conftest.reduced_run on the same bed;
+and a bed of the same statistics settled in LAMMPS from scratch. The run ends at the report's
+numbers (tex_inputs): the figures and the LaTeX build after them read no engine-specific file,
+and conftest.reduced_run builds them; stopping there keeps `make test` under 25 minutes."""
 import hashlib
 import json
 import subprocess
@@ -30,12 +32,14 @@ def sha256(path):
 
 @pytest.fixture(scope="module")
 def lammps_run(reduced_run, tmp_path_factory):
-    """The reduced campaign on LAMMPS, from scratch, -j2, as `make CONFIG=...` runs it."""
+    """The reduced campaign on LAMMPS, from scratch, -j2, as `make CONFIG=...` runs it, up to the
+    report's numbers."""
     workdir = tmp_path_factory.mktemp("reduced_lammps")
     overlay = workdir / "lammps.yaml"
     overlay.write_text(json.dumps(OVERLAY))
     result = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
-                             "--directory", str(workdir), "--configfile", str(REDUCED), str(overlay), "-j2"],
+                             "--directory", str(workdir), "--configfile", str(REDUCED), str(overlay), "-j2",
+                             "--", "tex_inputs"],
                             capture_output=True, text=True)
     if result.returncode != 0:
         raise AssertionError(f"reduced LAMMPS run failed:\n{result.stdout[-3000:]}\n{result.stderr[-5000:]}")
@@ -58,7 +62,8 @@ def test_the_lammps_campaign_drops_on_the_liggghts_bed_brought_into_lammps(lammp
     assert imported["max_grain_displacement_m"] < 0.25 * source["grain_radius_min_m"]
     assert abs(imported["y_sup_m"] - source["y_sup_m"]) < 1e-5
     drops = sorted((ours / "drops").glob("rho_*"))
-    assert [d.name for d in drops] == sorted(d.name for d in (theirs / "drops").glob("rho_*"))
+    keys = pd.read_csv(ours / "campaign" / "densities.csv", dtype={"density_key": str})["density_key"]
+    assert [d.name for d in drops] == sorted(f"rho_{key}" for key in keys)  # the campaign's (no extra drop)
     for folder in drops:
         assert sorted(p.name for p in folder.iterdir()) == sorted(p.name for p in (theirs / "drops" / folder.name).iterdir())
         stop = json.loads((folder / "stop.json").read_text())
@@ -82,7 +87,6 @@ def test_everything_after_the_drops_reads_them_as_liggghts_drops_and_the_report_
     assert np.allclose(drops["bed_y_sup_m"], y_sup, rtol=1e-10, atol=0)  # drops.csv keeps 10 digits
     assert (drops["contact_time_kinematic_s"] == their_drops.loc[drops.index, "contact_time_kinematic_s"]).all()
     assert np.abs(features["y_m"] - their_features.loc[features.index, "y_m"]).max() < 0.25 * config["bed"]["grain_diameter_mean_m"]
-    assert (ours / "report" / "report.pdf").stat().st_size > 0
     numbers = parse_macros((ours / "report" / "generated" / "numbers.tex").read_text())
     their_numbers = parse_macros((theirs / "report" / "generated" / "numbers.tex").read_text())
     assert numbers["DropEngine"] == "LAMMPS" and numbers["DropCodeVersion"].startswith("LAMMPS (")

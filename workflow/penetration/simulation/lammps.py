@@ -6,10 +6,11 @@ writes exactly the files liggghts.drop writes, under the same names and with the
 record, so that everything downstream of the simulation reads them without knowing the engine.
 
 - import_bed: the bed of a LIGGGHTS settle exported with full precision (positions, velocities,
-  spins) into a LAMMPS data file, then run in LAMMPS until it is at rest by the settle's final
-  criterion: LIGGGHTS's contact history does not travel, so the bed gives a little first. Its
+  spins) into a LAMMPS data file, then run in LAMMPS until it is at rest by the settle's
+  criteria: LIGGGHTS's contact history does not travel, so the bed gives a little first. Its
   folder holds what a settle's holds: bed.restart (LAMMPS's), grains.csv, bed.json.
-- drop: decks/lammps/in.drop on such a bed.
+- settle: a bed of the same statistics inserted at random (seeded) and settled in LAMMPS.
+- drop: decks/lammps/in.drop on either, through liggghts.finish_drop as a LIGGGHTS drop ends.
 
 The grains keep LIGGGHTS's ids; their atom types are the size classes 1..n and the intruder n + 1,
 as in LIGGGHTS's table path. SI units throughout.
