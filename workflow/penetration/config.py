@@ -226,7 +226,7 @@ def check_consistency(config: dict) -> None:
         _require(not drop.get("shared_free_fall"),
                  "config keys 'simulation.engine' (lammps) and 'drop.shared_free_fall': a LAMMPS drop falls on its own; "
                  "set drop.shared_free_fall: false")
-        _require(config.get("liggghts", {}).get("mpi_ranks", 1) == 1,
+        _require(config_value(config, "liggghts.mpi_ranks") == 1,
                  "config keys 'simulation.engine' (lammps) and 'liggghts.mpi_ranks': LAMMPS drops run on one rank")
     _require(config_value(config, "bed.settled_by") == "liggghts" or config_value(config, "simulation.engine") == "lammps",
              "config keys 'bed.settled_by' (lammps) and 'simulation.engine': a bed LAMMPS settled is for LAMMPS drops "

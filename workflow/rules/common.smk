@@ -51,7 +51,6 @@ BED_OF_KEY = dict(zip(CAMPAIGN["density_key"], CAMPAIGN["bed_id"]))
 # Folders of the beds the drops read (penetration/simulation/engines.py): the settled beds, or,
 # for LAMMPS drops on LIGGGHTS beds, those beds brought into LAMMPS (<bed>/lammps, rule import_bed).
 DROP_BED_DIRS = [engines.drop_bed_folder(folder, config) for folder in BED_DIRS]
-ENGINE = engines.engine(config)
 
 
 def refuse_damaged_bed(folder):

@@ -108,9 +108,7 @@ rule free_fall:
         restart=f"{RESULTS}/{{bed_folder}}/bed.restart",
         grains=f"{RESULTS}/{{bed_folder}}/grains.csv",
         meta=f"{RESULTS}/{{bed_folder}}/bed.json",
-        deck=DECKS / "in.drop",
-        common=DECKS / "common.in",
-        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        decks=LIGGGHTS_DROP_DECKS,
         code=script_code("free_fall"),
     output:
         restart=f"{RESULTS}/{{bed_folder}}/free_falls/{{free_fall_digest}}/free_fall.restart",

@@ -53,9 +53,7 @@ for _bed_digest in STORE_BED_SETTINGS if workflow.is_main_process else []:
 
 rule store_settle:
     input:
-        deck=DECKS / "in.settle",
-        common=DECKS / "common.in",
-        contact_law=DECKS / "contact_hooke.in",
+        decks=LIGGGHTS_SETTLE_DECKS,
         code=script_code("settle_bed"),
     output:
         restart=f"{RESULTS}/store/beds/{{bed_digest}}/bed.restart",
@@ -80,9 +78,7 @@ rule store_drop:
         restart=store_drop_bed_file("bed.restart"),
         grains=store_drop_bed_file("grains.csv"),
         meta=store_drop_bed_file("bed.json"),
-        deck=DECKS / "in.drop",
-        common=DECKS / "common.in",
-        contact_laws=[DECKS / "contact_hooke.in", DECKS / "contact_hooke_table.in"],
+        decks=LIGGGHTS_DROP_DECKS,
         free_fall=lambda wildcards: STORE_FREE_FALLS[os.path.basename(planned_store_drop(wildcards).folder)],
         code=script_code("drop"),
     output:

@@ -82,11 +82,12 @@ def _common_variables(config: dict) -> dict[str, object]:
 
 def bed_data_text(frame: pd.DataFrame, types: np.ndarray, config: dict) -> str:
     """A LAMMPS data file (atom_style sphere, 2D) of the exported atoms: id type diameter density
-    x y z, then the velocities and spins (only omega_z is not 0 in the plane)."""
+    x y z, then the velocities and spins (only omega_z is not 0 in the plane): an exported
+    LIGGGHTS bed or an insertion."""
     bed = config["bed"]
     count = contact_table.atom_type_count(bed["size_classes"]) - 1  # the table's types but the wall
     density = bed["grain_density_kg_m3"]
-    lines = ["LAMMPS data file: a bed settled by LIGGGHTS (penetration/simulation/lammps.py)", "",
+    lines = ["LAMMPS data file: the grains of a bed (penetration/simulation/lammps.py)", "",
              f"{len(frame)} atoms", f"{count} atom types", "",
              f"0.0 {bed['box_x_m']!r} xlo xhi", f"0.0 {bed['box_y_m']!r} ylo yhi", "-0.001 0.001 zlo zhi", "",
              "Atoms # sphere", ""]
@@ -129,7 +130,7 @@ def insertion(config: dict) -> pd.DataFrame:
 
 
 def _settle_data(config: dict, frame: pd.DataFrame, restart_out: Path, grains_out: Path, meta_out: Path,
-                 log_path: Path, extra=lambda settled: {}) -> dict:
+                 log_path: Path, extra) -> dict:
     """Settle the atoms of `frame` (id radius x y vx vy omegaz) in LAMMPS (decks/lammps/in.settle);
     write the bed's restart, grains table and metadata (+ extra(settled frame)), then their record."""
     bed, counts = config["bed"], step_counts(config)
