@@ -88,8 +88,8 @@ figures:
   schematic_density: max
 
 report:
-  # Studies whose impact-scaling section the report includes, from their shipped trees.
-  studies: [height_density]
+  # Studies whose analyses (impact scaling, engine comparison) the report includes, from their shipped trees.
+  studies: [height_density, cross_engine]
 
 # Beyond the paper (issue 9): a physics baseline, extrapolation, uncertainty and the noise
 # floor of the chaotic drops (workflow/rules/beyond.smk). Nothing here changes the campaign,

@@ -214,8 +214,10 @@ def test_the_lammps_campaign_drops_on_the_campaigns_own_bed_and_refuses_what_lam
         identity.drop_settings(workflow_config({}))
     with pytest.raises(ConfigError, match="'simulation.engine' \\(lammps\\) and 'drop.shared_free_fall'"):
         workflow_config({"simulation": {"engine": "lammps"}})  # config.yaml shares the fall
-    with pytest.raises(ConfigError, match="'bed.settled_by' \\(lammps\\) and 'simulation.engine'"):
-        workflow_config({"bed": {"settled_by": "lammps"}})
+    # LIGGGHTS drops on a bed LAMMPS settled read it brought into LIGGGHTS (rule export_bed).
+    exported = workflow_config({"bed": {"settled_by": "lammps"}})
+    assert engines.drop_bed_folder("store/beds/abc", exported) == "store/beds/abc/liggghts"
+    assert identity.settle_settings(exported) == identity.settle_settings(settled)
     with pytest.raises(ConfigError, match="'liggghts.mpi_ranks'"):
         workflow_config({"simulation": {"engine": "lammps"}, "drop": {"shared_free_fall": False},
                          "liggghts": {"mpi_ranks": 2, "mpirun": "mpirun"}})

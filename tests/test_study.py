@@ -358,9 +358,20 @@ def test_a_true_or_false_key_takes_true_and_false_as_levels(tmp_path):
     assert study_comparison.as_level("True") is True and display_level(True, "drop.shared_free_fall") == "true"
 
 
-def test_the_engine_as_a_study_factor_is_refused_naming_the_key_until_its_beds_are_wired(tmp_path):
+def test_each_engine_reads_each_bed_as_that_engine_has_it(tmp_path):
+    """engine x bed.settled_by as factors: a LAMMPS drop on the campaign's bed reads it brought
+    into LAMMPS, a LAMMPS-settled bed is a store bed, and a LIGGGHTS drop reads it brought into
+    LIGGGHTS; LIGGGHTS on its own bed is the campaign's drop."""
     path = study_file(tmp_path, base={"drop": {"shared_free_fall": False}},
                       factors=[{"key": "simulation.engine", "label": "engine", "values": ["liggghts", "lammps"]},
+                               {"key": "bed.settled_by", "label": "bed", "values": ["liggghts", "lammps"]},
                                {"key": "density_kg_m3", "label": "rho", "values": [20.0]}])
-    with pytest.raises(ConfigError, match="study toy: config key 'simulation.engine' \\(lammps\\) in a study"):
-        plan(load_study(path), CAMPAIGN)
+    placed = {(p.drop.levels["engine"], p.drop.levels["bed"]): p for p in plan(load_study(path), CAMPAIGN)}
+    assert placed["liggghts", "liggghts"].bed_folder == placed["liggghts", "liggghts"].settle_folder == "bed"
+    assert (placed["lammps", "liggghts"].bed_folder, placed["lammps", "liggghts"].settle_folder) == ("bed/lammps", "bed")
+    own = placed["lammps", "lammps"].settle_folder
+    assert own.startswith("store/beds/") and placed["lammps", "lammps"].bed_folder == own
+    assert (placed["liggghts", "lammps"].bed_folder, placed["liggghts", "lammps"].settle_folder) == (f"{own}/liggghts", own)
+    # One bed LAMMPS settles, whichever engine drops on it.
+    assert placed["liggghts", "lammps"].bed_settings == placed["lammps", "lammps"].bed_settings
+    assert len({p.folder for p in placed.values()}) == 4

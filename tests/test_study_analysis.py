@@ -281,6 +281,9 @@ def test_paired_differences_give_the_mean_shift_of_twins_with_a_bootstrap_interv
 
 def test_the_campaign_report_calls_one_section_per_study_and_none_without():
     assert "ReportStudies" not in study_report.study_sections([], "../studies")
-    lines = study_report.study_sections(["height_density"], "../studies").splitlines()
+    lines = study_report.study_sections([("height_density", "impact_scaling"), ("cross_engine", "engine_comparison")],
+                                        "../studies").splitlines()
     assert lines[1:] == ["\\ReportStudies", "\\ReportStudySection{height_density}{../studies/height_density/report/"
-                         "generated}{../studies/height_density/figures/scaling.pdf}"]
+                         "generated}{../studies/height_density/figures/scaling.pdf}",
+                         "\\ReportEngineSection{cross_engine}{../studies/cross_engine/report/"
+                         "generated}{../studies/cross_engine/figures/engines.pdf}"]

@@ -228,9 +228,6 @@ def check_consistency(config: dict) -> None:
                  "set drop.shared_free_fall: false")
         _require(config_value(config, "liggghts.mpi_ranks") == 1,
                  "config keys 'simulation.engine' (lammps) and 'liggghts.mpi_ranks': LAMMPS drops run on one rank")
-    _require(config_value(config, "bed.settled_by") == "liggghts" or config_value(config, "simulation.engine") == "lammps",
-             "config keys 'bed.settled_by' (lammps) and 'simulation.engine': a bed LAMMPS settled is for LAMMPS drops "
-             "(LIGGGHTS cannot read it yet); set simulation.engine: lammps")
     # A drop resumed from the shared free fall ends its first block without the stop test.
     _require(not drop.get("shared_free_fall") or drop["max_blocks"] >= 2,
              f"config keys 'drop.shared_free_fall' and 'drop.max_blocks' ({drop['max_blocks']}): a shared free fall "

@@ -15,8 +15,9 @@ campaign's own drops is that drop (results/drops/rho_<key>/, never run twice); a
 kept in the store, results/store/drops/rho_<key>__<digest>/, named by the digest of its
 settings (simulation/identity.py), so every study that needs it reads the same folder and a
 study that grows runs only its new drops. Beds likewise: the campaign's bed, or
-results/store/beds/<digest>/ for a study whose factors change the settle. A twin the study
-needs only as a pair is planned too, marked twin_only.
+results/store/beds/<digest>/ for a study whose factors change the settle (bed.settled_by
+among them); a LAMMPS drop on a LIGGGHTS bed reads that bed's subfolder lammps/ (rule
+import_bed). A twin the study needs only as a pair is planned too, marked twin_only.
 """
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ import yaml
 
 from penetration.config import (ConfigError, config_value, load_schema, merge_into, read_config_file, validate,
                                 workflow_config)
-from penetration.simulation import identity
+from penetration.simulation import engines, identity
 from penetration.simulation.beds import SHARED_BED_DIR
 from penetration.simulation.campaign import campaign_table, density_key
 
@@ -47,6 +48,9 @@ STORE_BEDS = "store/beds"
 DENSITY_FACTOR = "density_kg_m3"
 # The factor whose levels are the drop heights of the impact_scaling analysis.
 HEIGHT_FACTOR = "drop.gap_m"
+# The factors of the engine_comparison analysis: the engine of a drop (needed), of its bed.
+ENGINE_FACTOR = "simulation.engine"
+SETTLED_BY_FACTOR = "bed.settled_by"
 # The config sections a drop's simulation reads: a factor is one of their keys.
 FACTOR_SECTIONS = ("bed", "material", "simulation", "drop", "liggghts")
 # The key of a table row's own release shifts (micrometres); no factor may take it as its label.
@@ -183,6 +187,8 @@ def _check_spec(spec: dict, path: Path) -> None:
                               f"'{label}' is the density factor")
     if "impact_scaling" in spec.get("analyses", []) and HEIGHT_FACTOR not in [f["key"] for f in spec["factors"]]:
         raise ConfigError(f"study file {path}: key 'analyses': impact_scaling needs a factor {HEIGHT_FACTOR}")
+    if "engine_comparison" in spec.get("analyses", []) and ENGINE_FACTOR not in [f["key"] for f in spec["factors"]]:
+        raise ConfigError(f"study file {path}: key 'analyses': engine_comparison needs a factor {ENGINE_FACTOR}")
     design = spec.get("design", {"kind": "full_factorial"})
     if design["kind"] == "table":
         for j, row in enumerate(design.get("rows") or []):
@@ -338,7 +344,8 @@ class PlannedDrop:
     drop: StudyDrop
     density_key: str
     folder: str  # drops/rho_<key> (a campaign drop) or store/drops/rho_<key>__<digest>
-    bed_folder: str  # the campaign's bed ("bed") or store/beds/<digest>
+    bed_folder: str  # the bed the drop reads: settle_folder, or its subfolder lammps/ (engines.py)
+    settle_folder: str  # where that bed was settled: the campaign's bed ("bed") or store/beds/<digest>
     settings: dict  # what the drop reads from the config (identity.drop_settings)
     bed_settings: dict  # what its bed's settle reads (identity.settle_settings)
     twin_key: str = ""  # the key of this drop's twin (study twins), if the study has twins
@@ -406,20 +413,18 @@ def plan(study: Study, campaign_config: dict, campaign_keys=None) -> list[Planne
 
     def place(drop: StudyDrop) -> PlannedDrop:
         config = drop_config(study, drop)
-        if config_value(config, "simulation.engine") != "liggghts":
-            # Its bed (<bed>/lammps, rule import_bed) and store drop are not wired for studies yet.
-            raise ConfigError(f"study {study.name}: config key 'simulation.engine' ({config_value(config, 'simulation.engine')}) "
-                              f"in a study is not supported yet; run a LAMMPS campaign (config/lammps.yaml) instead")
         settings, bed_settings = identity.drop_settings(config), identity.settle_settings(config)
         key = density_key(drop.density_kg_m3)
         on_campaign_bed = shared_bed and bed_settings == campaign_bed
-        bed_folder = SHARED_BED_DIR if on_campaign_bed else f"{STORE_BEDS}/{identity.digest(bed_settings)}"
+        settle_folder = SHARED_BED_DIR if on_campaign_bed else f"{STORE_BEDS}/{identity.digest(bed_settings)}"
+        # A LAMMPS drop on a LIGGGHTS bed reads that bed brought into LAMMPS (rule import_bed).
+        bed_folder = engines.drop_bed_folder(settle_folder, config)
         if on_campaign_bed and settings == campaign_drop and key in campaign_keys:
             folder = f"drops/rho_{key}"
         else:
             # The bed's settings are part of the drop's (bed, material, simulation sections).
             folder = f"{STORE_DROPS}/rho_{key}__{identity.digest({'drop': settings, 'density_key': key})}"
-        return PlannedDrop(drop, key, folder, bed_folder, settings, bed_settings)
+        return PlannedDrop(drop, key, folder, bed_folder, settle_folder, settings, bed_settings)
 
     twins = study_twins(study)
     planned = [replace(place(drop), twin_key=twins[drop.key].key if drop.key in twins else "")

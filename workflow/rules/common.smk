@@ -113,7 +113,8 @@ def free_fall_record(bed_folder, settings):
 
 
 CAMPAIGN_FREE_FALLS = {
-    folder: free_fall_record(folder, identity.drop_settings(config)) for folder in BED_DIRS
+    folder: free_fall_record(engines.drop_bed_folder(folder, config), identity.drop_settings(config))
+    for folder in BED_DIRS
 }
 
 
@@ -145,6 +146,12 @@ LIGGGHTS_DROP_DECKS = [
 LAMMPS_SETTLE_DECKS = [DECKS / "lammps" / "in.settle", DECKS / "lammps" / "common.in"]
 LAMMPS_IMPORT_DECKS = [DECKS / "lammps" / "export_liggghts_bed.in", *LAMMPS_SETTLE_DECKS]
 LAMMPS_DROP_DECKS = [DECKS / "lammps" / "in.drop", DECKS / "lammps" / "common.in"]
+LIGGGHTS_EXPORT_DECKS = [
+    DECKS / "lammps" / "export_bed.in",
+    DECKS / "in.import_bed",
+    DECKS / "common.in",
+    DECKS / "contact_hooke.in",
+]
 
 
 def settle_decks(settings):
@@ -170,6 +177,14 @@ def config_sections(*names, omit=()):
 
 def window_ms(window_s):
     return round(window_s * 1000)
+
+
+def imported_bed_settings(bed_folder):
+    """Params of import_bed and export_bed: the settle settings of the bed in RESULTS/<bed_folder> (a
+    campaign bed, or a study's store bed, STORE_BED_SETTINGS in store.smk)."""
+    if bed_folder.startswith("store/beds/"):
+        return STORE_BED_SETTINGS[os.path.basename(bed_folder)]
+    return settle_settings_of_bed(identity.settle_settings(config), bed_id_of_dir(bed_folder), BED_COUNT)
 
 
 def settle_settings(wildcards):

@@ -11,6 +11,10 @@
 import glob
 import os
 
+from penetration.config import read_config_file
+from penetration.publish.study_sections import STUDY_SECTIONS
+from penetration.study import study_path
+
 REPORT_DIR = f"{RESULTS}/report"
 REPORT_PDF = f"{REPORT_DIR}/report.pdf"
 REPORT_TEMPLATES = os.path.join(workflow.basedir, "report")
@@ -105,18 +109,15 @@ rule tex_figures:
         "../scripts/tex_figures.py"
 
 
-# The studies whose impact-scaling section the report includes (config report.studies), each
-# read from its own tree when that is there (`make study NAME=<name>` writes it).
-STUDY_SECTION_FILES = (
-    "report/generated/impact_numbers.tex",
-    "report/generated/impact_table_exponents.tex",
-    "report/generated/impact_table_stopping.tex",
-    "figures/scaling.pdf",
-)
+# The study analyses whose sections the report includes (config report.studies; the sections
+# are STUDY_SECTIONS of publish/study_sections.py), each read from its study's own tree when that
+# is there (`make study NAME=<name>` writes it): (study name, analysis) pairs.
 REPORT_STUDIES = [
-    name
+    (name, analysis)
     for name in config["report"]["studies"]
-    if all(os.path.exists(f"{RESULTS}/studies/{name}/{part}") for part in STUDY_SECTION_FILES)
+    for analysis in read_config_file(study_path(name)).get("analyses", [])
+    if analysis in STUDY_SECTIONS
+    and all(os.path.exists(f"{RESULTS}/studies/{name}/{part}") for part in STUDY_SECTIONS[analysis].files)
 ]
 
 
@@ -157,9 +158,13 @@ rule report:
         beyond_generated=BEYOND_TEX,
         studies=rules.tex_studies.output.tex,
         study_sections=[
-            f"{RESULTS}/studies/{name}/{part}" for name in REPORT_STUDIES for part in STUDY_SECTION_FILES
+            f"{RESULTS}/studies/{name}/{part}"
+            for name, analysis in REPORT_STUDIES
+            for part in STUDY_SECTIONS[analysis].files
         ],
-        study_templates=[os.path.join(REPORT_TEMPLATES, "studies", "impact_scaling.tex")],
+        study_templates=[
+            os.path.join(REPORT_TEMPLATES, "studies", f"{analysis}.tex") for analysis in STUDY_SECTIONS
+        ],
     output:
         pdf=REPORT_PDF,
     log:

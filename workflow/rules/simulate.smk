@@ -80,14 +80,14 @@ rule import_bed:
         meta=f"{RESULTS}/{{bed_folder}}/bed.json",
         integrity=f"{RESULTS}/{{bed_folder}}/integrity.json",
         decks=LAMMPS_IMPORT_DECKS,
-        code=script_code("import_bed"),
+        code=script_code("bed_into_engine"),
     output:
         restart=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/bed.restart",
         grains=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/grains.csv",
         meta=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/bed.json",
         integrity=f"{RESULTS}/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/integrity.json",
     log:
-        lammps=f"{RESULTS}/logs/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.log",
+        engine=f"{RESULTS}/logs/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.log",
         runner=f"{RESULTS}/logs/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.runner.log",
     benchmark:
         f"{RESULTS}/benchmarks/{{bed_folder}}/{engines.IMPORTED_BED_FOLDER}/import.tsv"
@@ -96,9 +96,40 @@ rule import_bed:
     resources:
         **simulation_resources(config, "settle"),
     params:
-        settings=identity.settle_settings(config),
+        into="lammps",
+        settings=lambda wildcards: imported_bed_settings(wildcards.bed_folder),
     script:
-        "../scripts/import_bed.py"
+        "../scripts/bed_into_engine.py"
+
+
+rule export_bed:
+    # A bed LAMMPS settled, brought into LIGGGHTS for LIGGGHTS drops (simulation.engine liggghts,
+    # bed.settled_by lammps): written with every digit and at rest in LIGGGHTS again.
+    input:
+        restart=f"{RESULTS}/{{bed_folder}}/bed.restart",
+        meta=f"{RESULTS}/{{bed_folder}}/bed.json",
+        integrity=f"{RESULTS}/{{bed_folder}}/integrity.json",
+        decks=LIGGGHTS_EXPORT_DECKS,
+        code=script_code("bed_into_engine"),
+    output:
+        restart=f"{RESULTS}/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/bed.restart",
+        grains=f"{RESULTS}/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/grains.csv",
+        meta=f"{RESULTS}/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/bed.json",
+        integrity=f"{RESULTS}/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/integrity.json",
+    log:
+        engine=f"{RESULTS}/logs/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/export.log",
+        runner=f"{RESULTS}/logs/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/export.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/{{bed_folder}}/{engines.EXPORTED_BED_FOLDER}/export.tsv"
+    wildcard_constraints:
+        bed_folder=f"{BED_DIR_PATTERN}|store/beds/{identity.DIGEST_PATTERN}",
+    resources:
+        **simulation_resources(config, "settle"),
+    params:
+        into="liggghts",
+        settings=lambda wildcards: imported_bed_settings(wildcards.bed_folder),
+    script:
+        "../scripts/bed_into_engine.py"
 
 
 rule free_fall:
@@ -122,7 +153,8 @@ rule free_fall:
     benchmark:
         f"{RESULTS}/benchmarks/{{bed_folder}}/free_falls/{{free_fall_digest}}.tsv"
     wildcard_constraints:
-        bed_folder=f"{BED_DIR_PATTERN}|store/beds/{identity.DIGEST_PATTERN}",
+        # A settled bed, or a LAMMPS bed brought into LIGGGHTS (its subfolder liggghts/).
+        bed_folder=f"({BED_DIR_PATTERN}|store/beds/{identity.DIGEST_PATTERN})(/{engines.EXPORTED_BED_FOLDER})?",
         free_fall_digest=identity.DIGEST_PATTERN,
     resources:
         **simulation_resources(config, "drop"),

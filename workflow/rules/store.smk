@@ -17,7 +17,7 @@ else:
 # The store's drops and beds this study needs, by folder name.
 STORE_DROP_PLAN = {os.path.basename(p.folder): p for p in STUDY_PLAN if not p.in_campaign}
 STORE_BED_SETTINGS = {
-    os.path.basename(p.bed_folder): p.bed_settings for p in STUDY_PLAN if p.bed_folder != "bed"
+    os.path.basename(p.settle_folder): p.bed_settings for p in STUDY_PLAN if p.settle_folder != "bed"
 }
 # The shared free falls of the store's drops, registered while the workflow is parsed (a
 # cluster job parses it again and needs them for its free_fall job's params).
@@ -32,7 +32,8 @@ def planned_store_drop(wildcards):
 
 
 def store_drop_bed_file(name):
-    """Input function of store_drop: one file of the bed the planned drop falls on."""
+    """Input function of store_drop: one file of the bed the planned drop falls on (as its
+    engine reads it: a LIGGGHTS bed brought into LAMMPS is <bed>/lammps, rule import_bed)."""
     return lambda wildcards: f"{RESULTS}/{planned_store_drop(wildcards).bed_folder}/{name}"
 
 
@@ -53,7 +54,7 @@ for _bed_digest in STORE_BED_SETTINGS if workflow.is_main_process else []:
 
 rule store_settle:
     input:
-        decks=LIGGGHTS_SETTLE_DECKS,
+        decks=lambda wildcards: settle_decks(planned_store_bed(wildcards)),
         code=script_code("settle_bed"),
     output:
         restart=f"{RESULTS}/store/beds/{{bed_digest}}/bed.restart",
@@ -78,7 +79,7 @@ rule store_drop:
         restart=store_drop_bed_file("bed.restart"),
         grains=store_drop_bed_file("grains.csv"),
         meta=store_drop_bed_file("bed.json"),
-        decks=LIGGGHTS_DROP_DECKS,
+        decks=lambda wildcards: drop_decks(planned_store_drop(wildcards).settings),
         free_fall=lambda wildcards: STORE_FREE_FALLS[os.path.basename(planned_store_drop(wildcards).folder)],
         code=script_code("drop"),
     output:

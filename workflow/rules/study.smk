@@ -4,9 +4,17 @@
 # store.smk. Uses RESULTS, script_code() (common.smk), STUDY, STUDY_PLAN, study_files()
 # (store.smk) and REPORT_TEMPLATES (report.smk).
 from penetration.learning.impact_scaling import FLOOR_CLEARANCE_DIAMETERS
-from penetration.study import DENSITY_FACTOR, HEIGHT_FACTOR, base_levels, factor_label
+from penetration.study import (
+    DENSITY_FACTOR,
+    ENGINE_FACTOR,
+    HEIGHT_FACTOR,
+    SETTLED_BY_FACTOR,
+    base_levels,
+    factor_label,
+)
 
 STUDY_HAS_SCALING = "impact_scaling" in STUDY.spec["analyses"]
+STUDY_HAS_ENGINES = "engine_comparison" in STUDY.spec["analyses"]
 STUDY_HAS_TWINS = bool(STUDY.spec.get("twins"))
 # The factors a drop's twin takes from the base config: their levels are pairs, not compared.
 STUDY_TWIN_FACTORS = STUDY.spec.get("twins", {}).get("factors", [])
@@ -128,6 +136,47 @@ rule study_impact_scaling:
         "../scripts/study_impact_scaling.py"
 
 
+rule study_engine_comparison:
+    # The same drops in two engines: pairs, the paper's models across engines, the cost.
+    input:
+        drops=rules.study_dataset.output.drops,
+        features=rules.study_dataset.output.features,
+        stops=study_files("stop.json"),
+        beds=rules.study_dataset.input.beds,
+        # The paper's models as the campaign fitted them: its drops and its tuned hyperparameters.
+        campaign_drops=f"{RESULTS}/dataset/drops.csv",
+        campaign_features=f"{RESULTS}/dataset/features.csv",
+        metrics=f"{MAIN_MODELS_DIR}/metrics.json",
+        code=script_code("study_engine_comparison"),
+    output:
+        drops=f"{STUDY_DIR}/engine_comparison/drops.csv",
+        pairs=f"{STUDY_DIR}/engine_comparison/pairs.csv",
+        predictions=f"{STUDY_DIR}/engine_comparison/transfer_predictions.csv",
+        transfer=f"{STUDY_DIR}/engine_comparison/transfer.csv",
+        bootstrap=f"{STUDY_DIR}/engine_comparison/transfer_bootstrap.csv",
+        costs=f"{STUDY_DIR}/engine_comparison/costs.csv",
+        summary=f"{STUDY_DIR}/engine_comparison/summary.json",
+    log:
+        f"{STUDY_LOGS}/study_engine_comparison.log",
+    resources:
+        **STUDY_RESOURCES,
+    params:
+        # The folder of each file of input beds (relative to the results folder).
+        bed_folders=STUDY_BED_FOLDERS,
+        window_s=STUDY.config["features"]["main_window_s"],
+        engine_label=factor_label(STUDY, ENGINE_FACTOR) if STUDY_HAS_ENGINES else None,
+        # Without a bed.settled_by factor every bed is LIGGGHTS's.
+        settled_by_label=(
+            factor_label(STUDY, SETTLED_BY_FACTOR)
+            if STUDY_HAS_ENGINES and SETTLED_BY_FACTOR in [f["key"] for f in STUDY.spec["factors"]]
+            else None
+        ),
+        uncertainty=STUDY_SETTINGS["beyond"]["uncertainty"],
+        random_state=STUDY.config["models"]["random_state"],
+    script:
+        "../scripts/study_engine_comparison.py"
+
+
 # Axis titles of the levels figure: the factor's label and its config key.
 # A twinned factor (a bed seed) names the pairs; its levels are not compared.
 STUDY_FACTOR_TITLES = [
@@ -150,6 +199,15 @@ rule study_figures:
             if STUDY_HAS_SCALING
             else {}
         ),
+        **(
+            dict(
+                engine_drops=rules.study_engine_comparison.output.drops,
+                engine_pairs=rules.study_engine_comparison.output.pairs,
+                engine_predictions=rules.study_engine_comparison.output.predictions,
+            )
+            if STUDY_HAS_ENGINES
+            else {}
+        ),
         levels=rules.study_comparison.output.levels,
         cells=rules.study_comparison.output.cells,
         noise_floor=rules.study_comparison.input.noise_floor,
@@ -161,6 +219,14 @@ rule study_figures:
                 scaling_png=f"{STUDY_DIR}/figures/scaling.png",
             )
             if STUDY_HAS_SCALING
+            else {}
+        ),
+        **(
+            dict(
+                engines_pdf=f"{STUDY_DIR}/figures/engines.pdf",
+                engines_png=f"{STUDY_DIR}/figures/engines.png",
+            )
+            if STUDY_HAS_ENGINES
             else {}
         ),
         levels_pdf=f"{STUDY_DIR}/figures/levels.pdf",
@@ -186,7 +252,8 @@ rule study_figures:
 
 STUDY_REPORT_DIR = f"{STUDY_DIR}/report"
 STUDY_TEMPLATES = [
-    os.path.join(REPORT_TEMPLATES, "studies", name) for name in ("study.tex", "impact_scaling.tex")
+    os.path.join(REPORT_TEMPLATES, "studies", name)
+    for name in ("study.tex", "impact_scaling.tex", "engine_comparison.tex")
 ]
 
 
@@ -201,6 +268,17 @@ rule tex_study:
                 campaign_kd=f"{RESULTS}/beyond/kd/fit.json",
             )
             if STUDY_HAS_SCALING
+            else {}
+        ),
+        **(
+            dict(
+                engine_summary=rules.study_engine_comparison.output.summary,
+                engine_pairs=rules.study_engine_comparison.output.pairs,
+                engine_transfer=rules.study_engine_comparison.output.transfer,
+                engine_bootstrap=rules.study_engine_comparison.output.bootstrap,
+                engine_costs=rules.study_engine_comparison.output.costs,
+            )
+            if STUDY_HAS_ENGINES
             else {}
         ),
         **(
@@ -229,6 +307,16 @@ rule tex_study:
                 table_stopping=f"{STUDY_REPORT_DIR}/generated/impact_table_stopping.tex",
             )
             if STUDY_HAS_SCALING
+            else {}
+        ),
+        **(
+            dict(
+                engine_numbers=f"{STUDY_REPORT_DIR}/generated/engine_numbers.tex",
+                engine_table_pairs=f"{STUDY_REPORT_DIR}/generated/engine_table_pairs.tex",
+                engine_table_transfer=f"{STUDY_REPORT_DIR}/generated/engine_table_transfer.tex",
+                engine_table_costs=f"{STUDY_REPORT_DIR}/generated/engine_table_costs.tex",
+            )
+            if STUDY_HAS_ENGINES
             else {}
         ),
         numbers=f"{STUDY_REPORT_DIR}/generated/study_numbers.tex",
@@ -264,6 +352,7 @@ rule study_report:
             rules.study_figures.output.levels_pdf,
             rules.study_figures.output.cells_pdf,
             *([rules.study_figures.output.scaling_pdf] if STUDY_HAS_SCALING else []),
+            *([rules.study_figures.output.engines_pdf] if STUDY_HAS_ENGINES else []),
         ],
     output:
         pdf=f"{STUDY_REPORT_DIR}/report.pdf",

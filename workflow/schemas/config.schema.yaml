@@ -210,7 +210,7 @@ properties:
         uniqueItems: true
         default: []
         items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
-        description: "studies (studies/<name>.yaml) whose impact-scaling section the report includes, read from their trees under results_dir/studies/<name>/ (`make study NAME=<name>`); a study whose tree is not there is left out"
+        description: "studies (studies/<name>.yaml) whose analyses' sections the report includes (impact_scaling, engine_comparison: publish/study_report.py STUDY_SECTIONS), read from their trees under results_dir/studies/<name>/ (`make study NAME=<name>`); a study whose tree is not there is left out"
   beyond:
     type: object
     additionalProperties: false

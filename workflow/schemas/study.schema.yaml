@@ -126,8 +126,11 @@ properties:
     description: >-
       analyses beyond the comparison every study gets; impact_scaling (a study with a
       drop.gap_m factor): the depth and stopping-time scaling laws and the Katsuragi-Durian
-      bed constant per height (penetration/learning/impact_scaling.py)
-    items: {enum: [impact_scaling]}
+      bed constant per height (penetration/learning/impact_scaling.py); engine_comparison (a
+      study with a simulation.engine factor): the same drops in two engines, paired, the paper's
+      models trained on one engine and tested on the other, the cost per drop
+      (penetration/learning/engine_comparison.py)
+    items: {enum: [impact_scaling, engine_comparison]}
   replicates:
     type: object
     additionalProperties: false

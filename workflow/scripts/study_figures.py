@@ -2,7 +2,7 @@
 import pandas as pd
 
 from penetration.learning import study_comparison
-from penetration.publish import study_figures
+from penetration.publish import engine_figures, study_figures
 from penetration.publish.paper_figures import save_figure
 from penetration.runtime import logged, read_csv, read_json
 from penetration.vocabulary import LEVEL_PREFIX, read_drops
@@ -31,6 +31,14 @@ def main(snakemake):
                                                read_json(i.campaign_kd) if "campaign_kd" in i.keys() else None)
             save_figure(fig, snakemake.output.scaling_pdf, snakemake.output.scaling_png, p.dpi)
             log.info("scaling figure: %d drops", int(drops["included"].sum()))
+        if "engines_pdf" in snakemake.output.keys():
+            engine_drops = pd.read_csv(i.engine_drops, dtype={"density_key": str})
+            fig = engine_figures.engine_figure(engine_drops, pd.read_csv(i.engine_pairs),
+                                               pd.read_csv(i.engine_predictions, dtype={"density_key": str}),
+                                               features["main_window_s"], features["early_subwindow_fraction"],
+                                               features["late_subwindow_fraction"])
+            save_figure(fig, snakemake.output.engines_pdf, snakemake.output.engines_png, p.dpi)
+            log.info("engines figure: %d drops", len(engine_drops))
 
 
 if __name__ == "__main__":

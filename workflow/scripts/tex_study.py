@@ -2,7 +2,7 @@
 import pandas as pd
 
 from penetration.learning.study_comparison import chaos_floor
-from penetration.publish import study_report
+from penetration.publish import engine_report, study_report
 from penetration.runtime import atomic_path, logged, read_csv, read_json
 from penetration.vocabulary import read_drops
 
@@ -46,6 +46,14 @@ def main(snakemake):
             write(o.impact_numbers, study_report.impact_macros(fit, exponents, stopping, kd, read_json(i.campaign_kd)).render())
             write(o.table_exponents, study_report.exponents_table(exponents))
             write(o.table_stopping, study_report.stopping_table(stopping, kd))
+        if "engine_numbers" in o.keys():
+            quantities = engine_report.quantities_of(p.window_s, p.features)
+            pairs, costs = read_csv(i.engine_pairs), read_csv(i.engine_costs)
+            write(o.engine_numbers, engine_report.engine_macros(read_json(i.engine_summary), pairs, read_csv(i.engine_transfer),
+                                                                read_csv(i.engine_bootstrap), costs, quantities).render())
+            write(o.engine_table_pairs, engine_report.pairs_table(pairs, quantities))
+            write(o.engine_table_transfer, engine_report.transfer_table(read_csv(i.engine_transfer)))
+            write(o.engine_table_costs, engine_report.costs_table(costs))
         log.info("study %s: %d macros, %d flags", p.name, len(macros.values), len(macros.flags))
 
 

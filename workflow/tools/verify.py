@@ -27,8 +27,8 @@ from penetration.study import drop_config, load_study, plan, study_path  # noqa:
 
 
 def candidates(config: dict, results: Path, study: str | None) -> dict[str, dict]:
-    """Drop name -> where it is (folder, bed folder under results), the config it ran with and
-    its density: the campaign's drops, or those of the study."""
+    """Drop name -> where it is (folder, the folder its bed was settled in, under results), the
+    config it ran with and its density: the campaign's drops, or those of the study."""
     if study is None:
         densities = results / "campaign" / "densities.csv"
         if not densities.exists():
@@ -36,7 +36,7 @@ def candidates(config: dict, results: Path, study: str | None) -> dict[str, dict
         keys = pd.read_csv(densities, dtype={"density_key": str})["density_key"].tolist()
         return {k: {"folder": f"drops/rho_{k}", "bed": "bed", "config": config, "density": None} for k in keys}
     loaded = load_study(study_path(study), config)
-    return {p.drop.key: {"folder": p.folder, "bed": p.bed_folder, "config": drop_config(loaded, p.drop),
+    return {p.drop.key: {"folder": p.folder, "bed": p.settle_folder, "config": drop_config(loaded, p.drop),
                          "density": p.drop.density_kg_m3} for p in plan(loaded, config)}
 
 

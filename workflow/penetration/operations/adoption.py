@@ -107,13 +107,13 @@ def adopt(planned: list[PlannedDrop], results_dir: str | Path, source_config: di
         if state != "matches" or damage:
             report.refused[p.drop.key] = damage or "; ".join(differences) or f"{match.folder}: {state}"
             continue
-        bed_target = results / p.bed_folder
+        bed_target = results / p.settle_folder
         if not (bed_target / RECORD_NAME).exists():
             _link_folder(match.bed_folder, bed_target, [*BED_FILES, RECORD_NAME])
             for name in ("settle.log", "settle.runner.log"):
-                _copy_beside(match.results / "logs" / match.bed_relative / name, results / "logs" / p.bed_folder / name)
+                _copy_beside(match.results / "logs" / match.bed_relative / name, results / "logs" / p.settle_folder / name)
             _copy_beside(match.results / "benchmarks" / match.bed_relative / "settle.tsv",
-                         results / "benchmarks" / p.bed_folder / "settle.tsv")
+                         results / "benchmarks" / p.settle_folder / "settle.tsv")
         _link_folder(match.folder, target, [*DROP_FILES, RECORD_NAME])
         for suffix in (".log", ".runner.log"):
             _copy_beside(match.results / "logs" / f"{match.relative}{suffix}", results / "logs" / f"{p.folder}{suffix}")

@@ -60,14 +60,14 @@ def compare_drop(shipped: Path, rerun: Path) -> list[dict]:
 
 def rerun_drop(config: dict, results_dir: Path, key: str, workdir: Path, bed_folder: str = "bed",
                density_kg_m3: float | None = None) -> Path:
-    """Rerun a drop on its shipped bed (results_dir/bed_folder) into workdir/rho_<key>/: the
-    campaign's drop of density key `key`, or a study's drop of key `key` and its density."""
-    bed = Path(results_dir) / bed_folder
+    """Rerun a drop on its shipped bed into workdir/rho_<key>/: the campaign's drop of density
+    key `key`, or a study's drop of key `key` and its density. bed_folder: where the bed was
+    settled (results_dir/bed_folder); the drop reads it as its engine does (engines.py)."""
+    bed = Path(results_dir) / engines.drop_bed_folder(bed_folder, config)
     outputs = liggghts.drop_outputs(Path(workdir) / f"rho_{key}")
     density = float(key) if density_kg_m3 is None else density_kg_m3
     if engines.engine(config) == "lammps":
-        lammps.drop(config, density, Path(results_dir) / engines.drop_bed_folder(bed_folder, config), outputs,
-                    Path(workdir) / "logs" / f"rho_{key}.log")
+        lammps.drop(config, density, bed, outputs, Path(workdir) / "logs" / f"rho_{key}.log")
         return outputs["stop"].parent
     # A drop that shares its free fall resumes from the shipped one (its own files, recorded).
     fall = (bed / "free_falls" / identity.digest(identity.drop_settings(config))

@@ -7,12 +7,15 @@ bed.settled_by), and so which folder holds the bed the drop reads.
   so the two engines' drops fall on the same grains.
 - lammps drops on a LAMMPS bed (lammps.settle): the bed's folder; its settings differ from a
   LIGGGHTS bed's by bed.settled_by.
+- liggghts drops on a LAMMPS bed: that bed brought into LIGGGHTS (lammps.export_bed, rule
+  export_bed) in its subfolder `liggghts/`.
 """
 from __future__ import annotations
 
 from penetration.simulation.identity import ABSENT_MEANS
 
-IMPORTED_BED_FOLDER = "lammps"
+IMPORTED_BED_FOLDER = "lammps"  # a LIGGGHTS bed in LAMMPS
+EXPORTED_BED_FOLDER = "liggghts"  # a LAMMPS bed in LIGGGHTS
 
 
 def engine(config: dict) -> str:
@@ -30,7 +33,14 @@ def imports_bed(config: dict) -> bool:
     return engine(config) == "lammps" and settled_by(config) == "liggghts"
 
 
+def exports_bed(config: dict) -> bool:
+    """Whether the drops of this config fall on a LAMMPS bed brought into LIGGGHTS."""
+    return engine(config) == "liggghts" and settled_by(config) == "lammps"
+
+
 def drop_bed_folder(bed_folder: str, config: dict) -> str:
     """The folder (relative to results_dir) of the bed the drops of `config` read, for the bed
     settled in `bed_folder` ("bed", "beds/bed_003", "store/beds/<digest>")."""
-    return f"{bed_folder}/{IMPORTED_BED_FOLDER}" if imports_bed(config) else bed_folder
+    if imports_bed(config):
+        return f"{bed_folder}/{IMPORTED_BED_FOLDER}"
+    return f"{bed_folder}/{EXPORTED_BED_FOLDER}" if exports_bed(config) else bed_folder

@@ -10,6 +10,8 @@ record, so that everything downstream of the simulation reads them without knowi
   criteria: LIGGGHTS's contact history does not travel, so the bed gives a little first. Its
   folder holds what a settle's holds: bed.restart (LAMMPS's), grains.csv, bed.json.
 - settle: a bed of the same statistics inserted at random (seeded) and settled in LAMMPS.
+- export_bed: the other way, a bed LAMMPS settled brought into LIGGGHTS (liggghts.settle_data,
+  decks/in.import_bed) for LIGGGHTS drops on it, so that the engine and the bed separate.
 - drop: decks/lammps/in.drop on either, through liggghts.finish_drop as a LIGGGHTS drop ends.
 
 The grains keep LIGGGHTS's ids; their atom types are the size classes 1..n and the intruder n + 1,
@@ -34,6 +36,8 @@ EXECUTABLE = "lmp"
 LAMMPS_DECKS = DECKS_DIR / "lammps"
 # LIGGGHTS deck that writes a settled bed's atoms with every digit (the export for import_bed).
 EXPORT_DECK = LAMMPS_DECKS / "export_liggghts_bed.in"
+# LAMMPS deck that does the same for a bed LAMMPS settled (export_bed).
+EXPORT_LAMMPS_DECK = LAMMPS_DECKS / "export_bed.in"
 
 
 def lammps_version(log_text: str) -> str:
@@ -189,31 +193,59 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
                         extra=lambda settled: {"settled_by": "lammps"})
 
 
-def import_bed(config: dict, source_bed: Path, restart_out: Path, grains_out: Path, meta_out: Path,
-               log_path: Path) -> dict:
-    """The LIGGGHTS bed in `source_bed` (bed.restart, bed.json) exported with every digit
-    (decks/lammps/export_liggghts_bed.in) and brought to rest in LAMMPS."""
-    source_bed = Path(source_bed)
+def _exported_atoms(executable: str, deck: Path, config: dict, source_bed: Path, log_path: Path
+                    ) -> tuple[pd.DataFrame, dict]:
+    """The atoms of the bed in `source_bed` as the engine that settled it writes them with every
+    digit (deck: id type x y z radius vx vy omegaz), sorted by id, and the bed's metadata."""
     check_against_record(source_bed / "bed.restart")
     source_meta = read_json(source_bed / "bed.json")
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=".export-", dir=Path(log_path).parent) as tmp:
         tmp = Path(tmp).resolve()
-        liggghts.run_deck(config["liggghts"]["executable"], EXPORT_DECK,
+        liggghts.run_deck(executable, deck,
                           {"restart_file": (source_bed / "bed.restart").resolve(), "dump_file": tmp / "exported.dump"},
                           Path(log_path).resolve().with_name(Path(log_path).name + ".export"), tmp)
         (_, frame), = dumps.read_dump_frames(tmp / "exported.dump")
     if len(frame) != config["bed"]["grain_count"]:
         raise LiggghtsError(f"{source_bed}: {len(frame)} grains exported, expected {config['bed']['grain_count']}")
-    frame = frame.sort_values("id").reset_index(drop=True)
+    return frame.sort_values("id").reset_index(drop=True), source_meta
 
-    def moved(settled: pd.DataFrame) -> dict:
+
+def _moved(frame: pd.DataFrame, source_bed: Path, source_meta: dict, settled_by: str, version: tuple[str, str]):
+    """extra() of a bed brought into the other engine: where it came from and how far its grains
+    moved coming to rest again (version: the key and value naming the source engine's build)."""
+    def extra(settled: pd.DataFrame) -> dict:
         settled = settled.sort_values("id").reset_index(drop=True)
         shift = np.hypot(settled["x"] - frame["x"], settled["y"] - frame["y"])
-        return {"settled_by": "liggghts", "imported_from": str(source_bed), "imported_y_sup_m": source_meta["y_sup_m"],
-                "source_liggghts_version": source_meta.get("liggghts_version", "unknown"),
-                "max_grain_displacement_m": float(shift.max())}
-    return _settle_data(config, frame, restart_out, grains_out, meta_out, log_path, extra=moved)
+        return {"settled_by": settled_by, "imported_from": str(source_bed), "imported_y_sup_m": source_meta["y_sup_m"],
+                version[0]: version[1], "max_grain_displacement_m": float(shift.max())}
+    return extra
+
+
+def import_bed(config: dict, source_bed: Path, restart_out: Path, grains_out: Path, meta_out: Path,
+               log_path: Path) -> dict:
+    """The LIGGGHTS bed in `source_bed` (bed.restart, bed.json) exported with every digit
+    (decks/lammps/export_liggghts_bed.in) and brought to rest in LAMMPS."""
+    source_bed = Path(source_bed)
+    frame, source_meta = _exported_atoms(config["liggghts"]["executable"], EXPORT_DECK, config, source_bed, log_path)
+    version = ("source_liggghts_version", source_meta.get("liggghts_version", "unknown"))
+    return _settle_data(config, frame, restart_out, grains_out, meta_out, log_path,
+                        extra=_moved(frame, source_bed, source_meta, "liggghts", version))
+
+
+def export_bed(config: dict, source_bed: Path, restart_out: Path, grains_out: Path, meta_out: Path,
+               log_path: Path) -> dict:
+    """The LAMMPS bed in `source_bed` (bed.restart, bed.json) written with every digit
+    (decks/lammps/export_bed.in) and brought to rest in LIGGGHTS (liggghts.settle_data)."""
+    source_bed = Path(source_bed)
+    settled_by = read_json(source_bed / "bed.json").get("settled_by")
+    if settled_by != "lammps":
+        raise LiggghtsError(f"{source_bed}: not a bed LAMMPS settled (its bed.json says settled_by {settled_by!r}); "
+                            f"LIGGGHTS reads its own beds as they are")
+    frame, source_meta = _exported_atoms(EXECUTABLE, EXPORT_LAMMPS_DECK, config, source_bed, log_path)
+    version = ("source_engine_version", source_meta.get("engine_version", "unknown"))
+    return liggghts.settle_data(config, liggghts.bed_data_text(frame, config), restart_out, grains_out, meta_out,
+                                log_path, extra=_moved(frame, source_bed, source_meta, "lammps", version))
 
 
 def without_setup_rows(text: str) -> str:

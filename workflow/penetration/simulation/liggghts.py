@@ -429,20 +429,57 @@ def bed_metadata(grains: pd.DataFrame, box_x_m: float) -> dict[str, float]:
 def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, log_path: Path) -> dict:
     """Insert and settle the bed; write restart, grain snapshot and metadata."""
     bed = config["bed"]
+
+    def insert(tmp: Path) -> dict[str, object]:
+        (tmp / "size_classes.in").write_text(size_classes_deck(bed))
+        return {"box_y": bed["box_y_m"], "box_z_half": bed["box_z_half_m"], **insertion_region(bed),
+                "grain_count": bed["grain_count"], "seed_insert": insertion_seed(bed),
+                "size_classes_file": tmp / "size_classes.in"}
+    return _settle(config, DECKS_DIR / "in.settle", insert, restart_out, grains_out, meta_out, log_path)
+
+
+def settle_data(config: dict, data_text: str, restart_out: Path, grains_out: Path, meta_out: Path, log_path: Path,
+                extra) -> dict:
+    """Bring the grains of a LIGGGHTS data file (data_text: bed_data_text) to rest by the settle's
+    criteria (decks/in.import_bed): a bed another engine settled, read by LIGGGHTS; its meta
+    gets extra(settled dump frame)."""
+    def read(tmp: Path) -> dict[str, object]:
+        (tmp / "bed.data").write_text(data_text)
+        return {"bed_data_file": tmp / "bed.data"}
+    return _settle(config, DECKS_DIR / "in.import_bed", read, restart_out, grains_out, meta_out, log_path, extra)
+
+
+def bed_data_text(frame: pd.DataFrame, config: dict) -> str:
+    """A LIGGGHTS data file (atom_style granular) of a bed's grains (frame: id radius x y vx vy
+    omegaz, SI), every number with all its digits: type 1 (the settle's grain type), the grain
+    density, z = 0, then the velocities and spins (only omega_z is not 0 in the plane)."""
+    bed = config["bed"]
+    density = bed["grain_density_kg_m3"]
+    lines = ["LIGGGHTS data file: the grains of a bed (penetration/simulation/liggghts.py)", "",
+             f"{len(frame)} atoms", "2 atom types", "",
+             f"0.0 {bed['box_x_m']!r} xlo xhi", f"0.0 {bed['box_y_m']!r} ylo yhi",
+             f"{-bed['box_z_half_m']!r} {bed['box_z_half_m']!r} zlo zhi", "", "Atoms", ""]
+    lines += [f"{int(row.id)} 1 {float(2 * row.radius)!r} {float(density)!r} {float(row.x)!r} {float(row.y)!r} 0.0"
+              for row in frame.itertuples()]
+    lines += ["", "Velocities", ""]
+    lines += [f"{int(row.id)} {float(row.vx)!r} {float(row.vy)!r} 0.0 0.0 0.0 {float(row.omegaz)!r}"
+              for row in frame.itertuples()]
+    return "\n".join(lines) + "\n"
+
+
+def _settle(config: dict, deck: Path, bed_variables, restart_out: Path, grains_out: Path, meta_out: Path,
+            log_path: Path, extra=lambda settled: {}) -> dict:
+    """Run a settle deck (in.settle, in.import_bed), check its two KE stages, and write the bed's
+    restart, grains table and metadata, then their record. bed_variables(tmp): the deck's own
+    variables (files written into tmp)."""
+    bed = config["bed"]
     counts = step_counts(config)
     outdir = Path(restart_out).parent
     start_run_folder(outdir, log_path, ".settle-")
     with tempfile.TemporaryDirectory(prefix=".settle-", dir=outdir) as tmp:
         tmp = Path(tmp).resolve()
-        (tmp / "size_classes.in").write_text(size_classes_deck(bed))
         command, mpi_variables = launch(config)
-        variables = common_variables(config) | {
-            "box_y": bed["box_y_m"],
-            "box_z_half": bed["box_z_half_m"],
-            **insertion_region(bed),
-            "grain_count": bed["grain_count"],
-            "seed_insert": insertion_seed(bed),
-            "size_classes_file": tmp / "size_classes.in",
+        variables = common_variables(config) | bed_variables(tmp) | {
             "check_steps": counts["settle_check_steps"],
             "max_checks": counts["settle_max_checks"],
             "ke_paper": bed["ke_threshold_paper_J"],
@@ -450,8 +487,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "restart_file": tmp / "bed.restart",
             "snapshot_file": tmp / "grains.dump",
         } | mpi_variables
-        result = run_deck(command, DECKS_DIR / "in.settle", variables,
-                          Path(log_path).resolve(), tmp)
+        result = run_deck(command, deck, variables, Path(log_path).resolve(), tmp)
         found = dict(dumps.markers(result.log_text))
         if "SETTLE_CAP_REACHED" in found:
             raise LiggghtsError(
@@ -483,7 +519,7 @@ def settle(config: dict, restart_out: Path, grains_out: Path, meta_out: Path, lo
             "box_y_m": bed["box_y_m"],
             "timestep_s": config["simulation"]["timestep_s"],
             "size_class_radii_m": [float(r) for r in size_class_radii(bed)],
-        }
+        } | extra(frame)
         with atomic_path(grains_out) as out:
             grains[["id", "x_m", "y_m", "radius_m"]].to_csv(out, index=False, float_format="%.9g")
         with atomic_path(restart_out) as out:
