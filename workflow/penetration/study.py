@@ -16,8 +16,9 @@ kept in the store, results/store/drops/rho_<key>__<digest>/, named by the digest
 settings (simulation/identity.py), so every study that needs it reads the same folder and a
 study that grows runs only its new drops. Beds likewise: the campaign's bed, or
 results/store/beds/<digest>/ for a study whose factors change the settle (bed.settled_by
-among them); a LAMMPS drop on a LIGGGHTS bed reads that bed's subfolder lammps/ (rule
-import_bed). A twin the study needs only as a pair is planned too, marked twin_only.
+among them); a drop of one engine on a bed the other settled reads that bed brought into its
+engine, the subfolder lammps/ or liggghts/ (rules import_bed, export_bed). A twin the study
+needs only as a pair is planned too, marked twin_only.
 """
 from __future__ import annotations
 
@@ -344,7 +345,7 @@ class PlannedDrop:
     drop: StudyDrop
     density_key: str
     folder: str  # drops/rho_<key> (a campaign drop) or store/drops/rho_<key>__<digest>
-    bed_folder: str  # the bed the drop reads: settle_folder, or its subfolder lammps/ (engines.py)
+    bed_folder: str  # the bed the drop reads: settle_folder, or its subfolder lammps/ or liggghts/ (engines.py)
     settle_folder: str  # where that bed was settled: the campaign's bed ("bed") or store/beds/<digest>
     settings: dict  # what the drop reads from the config (identity.drop_settings)
     bed_settings: dict  # what its bed's settle reads (identity.settle_settings)
