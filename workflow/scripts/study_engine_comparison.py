@@ -32,7 +32,8 @@ def main(snakemake):
         models.write_csv(o.bootstrap, ec.transfer_bootstrap(predictions, int(uncertainty["bootstrap_resamples"]),
                                                             int(uncertainty["seed"]), float(uncertainty["confidence"])))
         models.write_csv(o.costs, costs)
-        per_drop = table.assign(cpu_time_s=[float(stops[d]["cpu_time_s"]) for d in table["drop_id"]],
+        # Stop records older than the CPU-time field (drops other studies ran earlier) have none.
+        per_drop = table.assign(cpu_time_s=[float(stops[d].get("cpu_time_s", "nan")) for d in table["drop_id"]],
                                 steps=[int(stops[d]["steps"]) for d in table["drop_id"]])
         models.write_csv(o.drops, per_drop[DROP_COLUMNS])
         bed_files = dict(zip(p.bed_folders, i.beds))

@@ -8,7 +8,8 @@ def main(snakemake):
     with logged(snakemake.log[0]) as log:
         with atomic_path(snakemake.output.tex) as out:
             out.write_text(study_sections(snakemake.params.studies, snakemake.params.tree))
-        log.info("study sections: %s", ", ".join(snakemake.params.studies) or "none")
+        log.info("study sections: %s", ", ".join(f"{name} ({analysis})" for name, analysis in snakemake.params.studies)
+                 or "none")
 
 
 if __name__ == "__main__":

@@ -45,6 +45,8 @@ from penetration.vocabulary import FEATURE_COLUMNS, LABEL_COLUMN, LEVEL_PREFIX, 
 
 REFERENCE = ("liggghts", "liggghts")  # (engine, bed settled by): the campaign's drops
 CELL_COLUMNS = ["engine", "settled_by"]
+# Below this fraction of the quantity's mean a spread is round-off, not a spread.
+RELATIVE_ZERO = 1e-9
 # The training set of the paper's models as the campaign fitted them: its own drops.
 CAMPAIGN_SET = "campaign"
 PAIR_COLUMNS = ["engine", "settled_by", "against_engine", "against_settled_by", "quantity", "n_pairs", "mean_reference", "mean_difference", "se", "z",
@@ -156,6 +158,11 @@ def paired_differences(table: pd.DataFrame, quantities: Sequence[str] = CELL_QUA
             chaos_against, df_against = chaos_sd(table, against, quantity)
             chaos_cell, df_cell = chaos_sd(table, cell, quantity)
             chaos = math.hypot(chaos_against, chaos_cell)
+            # A difference the same for every pair (a contact time, which the bed alone sets) has
+            # no z, and a quantity the chaos does not move has no sd ratio: both would be x/0.
+            tiny = RELATIVE_ZERO * abs(float(matched["reference"].mean())) if n else 0.0
+            se = se if se > tiny else math.nan
+            chaos = chaos if chaos > tiny else math.nan
             rows.append({"engine": cell[0], "settled_by": cell[1], "against_engine": against[0],
                          "against_settled_by": against[1], "quantity": quantity, "n_pairs": n,
                          "mean_reference": float(matched["reference"].mean()) if n else math.nan,

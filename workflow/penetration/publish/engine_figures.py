@@ -25,6 +25,7 @@ CELL_COLOURS = {("liggghts", "liggghts"): "tab:blue", ("lammps", "liggghts"): "t
 CELL_MARKERS = {("liggghts", "liggghts"): "o", ("lammps", "liggghts"): "s", ("lammps", "lammps"): "^",
                 ("liggghts", "lammps"): "D"}
 Z_BAND = 2.0
+Z_CLIP = 20.0  # panel (b)'s z axis
 
 
 def cell_text(engine: str, settled_by: str) -> str:
@@ -61,7 +62,7 @@ def engine_figure(drops: pd.DataFrame, pairs: pd.DataFrame, predictions: pd.Data
                label=cell_text(*cell))
     a.set_xlabel(DENSITY_QUANTITY.label)
     a.set_ylabel(LABEL_QUANTITY.label)
-    a.set_title("(a) depth: paired drops (filled), ensembles (open, $\\pm$1 sd)", fontsize=8)
+    a.set_title("(a) depth: pairs (filled), ensembles (open, $\\pm$1 sd)", fontsize=8)
     a.legend(fontsize=6, frameon=False)
     # (b) one group of bars per quantity, one bar per contrast (hatched: against LIGGGHTS on the
     # same other bed, the engine alone there).
@@ -75,8 +76,14 @@ def engine_figure(drops: pd.DataFrame, pairs: pd.DataFrame, predictions: pd.Data
         part = pairs[(pairs[keys].apply(tuple, axis=1) == contrast)].set_index("quantity").loc[order]
         x = np.arange(len(order)) + (k - (len(contrasts) - 1) / 2) * width
         name = cell_text(*cell) if against == ec.REFERENCE else f"{cell_text(*cell)} $-$ {cell_text(*against)}"
-        b.bar(x, part["z"], width * 0.9, color=_colour(cell), alpha=0.8, label=name,
+        z = part["z"].to_numpy(float)
+        b.bar(x, np.clip(z, -Z_CLIP, Z_CLIP), width * 0.9, color=_colour(cell), alpha=0.8, label=name,
               hatch=None if against == ec.REFERENCE else "///", edgecolor="white")
+        # A shift far beyond the chaos (a contact time the bed sets) is clipped and written.
+        for xi, zi in zip(x, z):
+            if abs(zi) > Z_CLIP:
+                b.annotate(f"{zi:.0f}", (xi, np.sign(zi) * Z_CLIP), ha="center", va="bottom" if zi > 0 else "top",
+                           fontsize=5, rotation=90)
         ratio_axis.plot(x, part["sd_ratio"], "o", color="black", mfc=_colour(cell), ms=3.5)
     b.axhspan(-Z_BAND, Z_BAND, color="0.85", zorder=0)
     b.axhline(0, color="0.4", lw=0.6)
@@ -86,8 +93,9 @@ def engine_figure(drops: pd.DataFrame, pairs: pd.DataFrame, predictions: pd.Data
     ratio_axis.set_ylabel("sd / chaos sd of a difference (dots)", fontsize=7)
     ratio_axis.axhline(1, color="black", lw=0.6, ls=":")
     ratio_axis.set_ylim(bottom=0)
-    b.set_title("(b) each cell minus LIGGGHTS on its bed, over the pairs", fontsize=8)
-    b.legend(fontsize=6, frameon=False, loc="upper left")
+    b.set_title("(b) minus LIGGGHTS on its bed, over the pairs", fontsize=8)
+    b.set_ylim(-Z_CLIP * 1.15, Z_CLIP * 1.15)
+    b.legend(fontsize=6, frameon=False, loc="lower left")
     forest = predictions[(predictions["train_set"] == ec.CAMPAIGN_SET) & (predictions["model"] == "random_forest")]
     low = min(forest["real_m"].min(), forest["predicted_m"].min()) * MM_PER_M
     high = max(forest["real_m"].max(), forest["predicted_m"].max()) * MM_PER_M

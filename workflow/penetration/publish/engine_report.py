@@ -15,7 +15,7 @@ import pandas as pd
 
 from penetration.learning import engine_comparison as ec
 from penetration.publish.engine_figures import cell_text
-from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_r2, tex_escape, tex_number
+from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
 from penetration.publish.study_report import CONTACT_QUANTITIES
 from penetration.vocabulary import LABEL_COLUMN, LABEL_QUANTITY, MODEL_NAMES, feature_quantities
 
@@ -70,6 +70,8 @@ def engine_macros(summary: Mapping, pairs: pd.DataFrame, transfer: pd.DataFrame,
         m.add(f"Engines{role}LabelPercent",
               tex_number(100 * label["mean_difference"] / label["mean_reference"], 1) if has else "n/a")
         m.flag(f"Engines{role}LabelResolved", bool(has and abs(label["z"]) > Z_LIMIT))
+        contact = rows.loc["contact_time_kinematic_s"] if "contact_time_kinematic_s" in rows.index else None
+        m.add(f"Engines{role}ContactShiftMs", fmt_ms(contact["mean_difference"], 1) if contact is not None else "n/a")
         resolved = [q for q, row in rows.iterrows() if q != LABEL_COLUMN and abs(row["z"]) > Z_LIMIT]
         m.add(f"Engines{role}Resolved", ", ".join(f"${quantities[q].symbol}$" for q in resolved) or "none")
         m.flag(f"Engines{role}AnyResolved", bool(resolved))
