@@ -71,7 +71,8 @@ def engine_macros(summary: Mapping, pairs: pd.DataFrame, transfer: pd.DataFrame,
               tex_number(100 * label["mean_difference"] / label["mean_reference"], 1) if has else "n/a")
         m.flag(f"Engines{role}LabelResolved", bool(has and abs(label["z"]) > Z_LIMIT))
         contact = rows.loc["contact_time_kinematic_s"] if "contact_time_kinematic_s" in rows.index else None
-        m.add(f"Engines{role}ContactShiftMs", fmt_ms(contact["mean_difference"], 1) if contact is not None else "n/a")
+        m.add(f"Engines{role}ContactShiftMs", fmt_ms(abs(contact["mean_difference"]), 1) if contact is not None else "n/a")
+        m.flag(f"Engines{role}ContactEarlier", bool(contact is not None and contact["mean_difference"] < 0))
         resolved = [q for q, row in rows.iterrows() if q != LABEL_COLUMN and abs(row["z"]) > Z_LIMIT]
         m.add(f"Engines{role}Resolved", ", ".join(f"${quantities[q].symbol}$" for q in resolved) or "none")
         m.flag(f"Engines{role}AnyResolved", bool(resolved))
