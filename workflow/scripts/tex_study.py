@@ -47,7 +47,8 @@ def main(snakemake):
             write(o.table_exponents, study_report.exponents_table(exponents))
             write(o.table_stopping, study_report.stopping_table(stopping, kd))
         if "engine_numbers" in o.keys():
-            quantities = engine_report.quantities_of(p.window_s, p.features)
+            quantities = study_report.cell_quantities(p.window_s, p.features["early_subwindow_fraction"],
+                                                      p.features["late_subwindow_fraction"])
             pairs, costs = read_csv(i.engine_pairs), read_csv(i.engine_costs)
             write(o.engine_numbers, engine_report.engine_macros(read_json(i.engine_summary), pairs, read_csv(i.engine_transfer),
                                                                 read_csv(i.engine_bootstrap), costs, quantities).render())

@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 
 from penetration.learning import engine_comparison as ec
 from penetration.publish import paper_figures as paper
-from penetration.publish.study_report import CONTACT_QUANTITIES
-from penetration.vocabulary import DENSITY_QUANTITY, LABEL_COLUMN, LABEL_QUANTITY, MM_PER_M, feature_quantities
+from penetration.publish.study_report import cell_quantities
+from penetration.vocabulary import DENSITY_QUANTITY, LABEL_COLUMN, LABEL_QUANTITY, MM_PER_M
 
 CELL_COLOURS = {("liggghts", "liggghts"): "tab:blue", ("lammps", "liggghts"): "tab:orange",
                 ("lammps", "lammps"): "tab:green", ("liggghts", "lammps"): "tab:purple"}
@@ -42,8 +42,7 @@ def engine_figure(drops: pd.DataFrame, pairs: pd.DataFrame, predictions: pd.Data
                   early_fraction, late_fraction) -> Figure:
     """drops, pairs, predictions: engine_comparison/drops.csv, pairs.csv, transfer_predictions.csv."""
     paper.apply_style()
-    quantities = {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction),
-                  **CONTACT_QUANTITIES}
+    quantities = cell_quantities(window_s, early_fraction, late_fraction)
     cells = list(dict.fromkeys(zip(drops["engine"], drops["settled_by"])))
     fig = paper.new_figure(paper.FULL_WIDTH_IN, 5.6)
     (a, b), (c, d) = fig.subplots(2, 2)

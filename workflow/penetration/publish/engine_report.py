@@ -16,8 +16,7 @@ import pandas as pd
 from penetration.learning import engine_comparison as ec
 from penetration.publish.engine_figures import cell_text
 from penetration.publish.report import Macros, fmt_int, fmt_mm, fmt_ms, fmt_r2, tex_escape, tex_number
-from penetration.publish.study_report import CONTACT_QUANTITIES
-from penetration.vocabulary import LABEL_COLUMN, LABEL_QUANTITY, MODEL_NAMES, feature_quantities
+from penetration.vocabulary import LABEL_COLUMN, MODEL_NAMES
 
 REFERENCE, IMPORTED, EXPORTED, OWN_BED = ec.REFERENCE, ("lammps", "liggghts"), ("liggghts", "lammps"), ("lammps", "lammps")
 ROLES = {REFERENCE: "Reference", IMPORTED: "Imported", EXPORTED: "Exported", OWN_BED: "OwnBed"}
@@ -27,14 +26,9 @@ MODEL_MACROS = {"ridge": "Ridge", "random_forest": "Forest"}
 Z_LIMIT = 2.0  # a paired mean difference is resolved when |z| exceeds it
 
 
-def _quantities(window_s: float, early_fraction, late_fraction) -> dict:
-    return {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction),
-            **CONTACT_QUANTITIES}
-
-
 def engine_macros(summary: Mapping, pairs: pd.DataFrame, transfer: pd.DataFrame, bootstrap: pd.DataFrame,
                   costs: pd.DataFrame, quantities: Mapping) -> Macros:
-    """quantities: column -> Quantity of every quantity in pairs (_quantities)."""
+    """quantities: column -> Quantity of every quantity in pairs (study_report.cell_quantities)."""
     m = Macros()
     beds = summary["beds"]
     reference_bed, imported_bed, exported_bed, own_bed = (beds.get(ec.cell_name(*cell)) for cell in ROLES)
@@ -151,6 +145,3 @@ def costs_table(costs: pd.DataFrame) -> str:
                                  tex_number(row.cpu_per_step_ratio, 2)]) + r" \\")
     return "\n".join(lines) + "\n"
 
-
-def quantities_of(window_s: float, features: Mapping) -> dict:
-    return _quantities(window_s, features["early_subwindow_fraction"], features["late_subwindow_fraction"])

@@ -93,7 +93,9 @@ CONTACT_QUANTITIES = {
 assert set(CONTACT_QUANTITIES) == set(CONTACT_TIME_COLUMNS)
 
 
-def _quantities(window_s: float, early_fraction, late_fraction) -> dict:
+def cell_quantities(window_s: float, early_fraction, late_fraction) -> dict:
+    """How the label, the features of one window and the contact times are shown (the cells'
+    quantities, study_comparison.CELL_QUANTITIES)."""
     return {LABEL_COLUMN: LABEL_QUANTITY, **feature_quantities(window_s, early_fraction, late_fraction),
             **CONTACT_QUANTITIES}
 
@@ -149,7 +151,7 @@ def cell_differences_table(differences: pd.DataFrame, summary: Mapping, origin: 
     factor's level against its reference, the cell (its other factors' levels), both means
     (display units), z, the sd ratio and z against the chaos floor."""
     keys = {f["label"]: f["key"] for f in summary["factors"]}
-    quantities = _quantities(window_s, early_fraction, late_fraction)
+    quantities = cell_quantities(window_s, early_fraction, late_fraction)
     rows = typed_levels(differences[differences["window_origin"] == origin])
     replicated = bool((rows["n"] > 1).any())
     if not replicated:
@@ -214,7 +216,7 @@ def twin_score_macros(m: Macros, scores: pd.DataFrame | None, bootstrap: pd.Data
 def twins_table(twins: pd.DataFrame, origin: str, window_s: float, early_fraction, late_fraction) -> str:
     """Rows per quantity: drop minus twin, mean with its bootstrap interval, sd, chaos sd of a
     difference, z; in each quantity's display unit."""
-    quantities = _quantities(window_s, early_fraction, late_fraction)
+    quantities = cell_quantities(window_s, early_fraction, late_fraction)
     lines = []
     for row in twins[twins["window_origin"] == origin].itertuples():
         q = quantities[row.quantity]
