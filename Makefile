@@ -9,10 +9,11 @@ REDUCED := config/reduced.yaml
 INDEPENDENT := config/independent_beds.yaml
 APT_PACKAGES := liggghts lammps latexmk texlive-latex-base texlive-latex-recommended texlive-latex-extra lmodern \
                 texlive-fonts-recommended poppler-utils coreutils procps \
-                openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server
+                openmpi-bin slurmctld slurmd slurm-client slurmdbd munge mariadb-server \
+                ffmpeg libvulkan1 mesa-vulkan-drivers
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report study adopt-drops test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file
+.PHONY: all help setup apt venv demo report study adopt-drops test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file movie
 
 # One line instead of Snakemake's traceback when CONFIG names no readable file.
 config-file:
@@ -88,6 +89,10 @@ adopt: setup ## After a fresh clone: mark the shipped results/ as current (git d
 adopt-drops: config-file ## Link the drops the campaign SOURCE (a config) ran into the store for the study NAME, instead of running them
 	@test -n "$(NAME)" -a -n "$(SOURCE)" || { echo "make adopt-drops NAME=<study> SOURCE=<config of the campaign that ran them>" >&2; exit 2; }
 	$(PYTHON) workflow/tools/adopt_study.py --configfile $(CONFIG) --study $(NAME) --source $(SOURCE)
+
+movie: setup config-file ## The movie (MP4; GIF without ffmpeg), ParaView/OVITO files and an OVITO picture of the drop RHO=<key>: reruns that drop with the visual dump
+	@test -n "$(RHO)" || { echo "make movie RHO=<density key of a campaign drop, e.g. 27.125>" >&2; exit 2; }
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS) --config movie=$(RHO)
 
 records: config-file ## Record (sha256, size) finished drops and beds that have no integrity record, after checking their files
 	$(PYTHON) workflow/tools/records.py --configfile $(CONFIG)

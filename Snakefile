@@ -22,6 +22,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/beyond.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/store.smk"
+include: "workflow/rules/visual.smk"
 
 
 # A study's own tree, only when one is chosen (--config study=<name>).
@@ -49,4 +50,4 @@ CAMPAIGN_TARGETS = dict(
 rule all:
     default_target: True
     input:
-        **(STUDY_TARGETS if STUDY else CAMPAIGN_TARGETS),
+        **(STUDY_TARGETS if STUDY else MOVIE_TARGETS if MOVIE_REQUEST is not None else CAMPAIGN_TARGETS),

@@ -87,6 +87,18 @@ figures:
   dpi: 150
   schematic_density: max
 
+# Seeing a drop (`make movie RHO=<key>`) and the report's force network: each reruns its drops
+# with the visual dump (grains and contact forces); the campaign's drops are only read.
+visual:
+  interval_s: 0.002
+  time_span_s: [0, null]
+  colour_by: speed
+  frame_rate_hz: 25
+  network_drops: 10
+  network_interval_s: 0.001
+  loaded_excess_factor: 1.0
+  early_offset_s: 0.005
+
 report:
   # Studies whose analyses (impact scaling, engine comparison) the report includes, from their shipped trees.
   studies: [height_density, cross_engine]

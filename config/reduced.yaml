@@ -78,6 +78,11 @@ models:
 figures:
   dpi: 100
 
+# The report's force network from two drops (the lightest and the heaviest), each run again with
+# the visual dump.
+visual:
+  network_drops: 2
+
 # Beyond the paper on the small campaign: one extra drop, small resampling studies, no
 # replicate drops (the noise floor is reported as not available).
 beyond:

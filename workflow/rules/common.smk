@@ -34,6 +34,8 @@ if workflow.is_main_process:
 # which fills the defaults but reports a schema error as a multi-line dump of the schema.
 # `--config study=<name>` chooses a study (study.smk); it is not a key of the campaign's config.
 STUDY_NAME = config.pop("study", None)
+# `--config movie=<density key>` (`make movie RHO=<key>`) asks for that drop's movie and files (visual.smk).
+MOVIE_REQUEST = config.pop("movie", None)
 validate_config(config)
 validate(config, schema="../schemas/config.schema.yaml")
 check_consistency(config)

@@ -157,6 +157,8 @@ rule report:
         # "Beyond the paper" (beyond.smk, included before this file).
         beyond_generated=BEYOND_TEX,
         studies=rules.tex_studies.output.tex,
+        # The force network (visual.smk, included after this file).
+        force_chains=f"{REPORT_DIR}/generated/force_chains.tex",
         study_sections=[
             f"{RESULTS}/studies/{name}/{part}"
             for name, analysis in REPORT_STUDIES

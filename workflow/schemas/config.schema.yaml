@@ -199,6 +199,26 @@ properties:
     properties:
       dpi: {type: integer, minimum: 50, maximum: 600, default: 150, description: resolution of the PNG figures (and of any rasterised part of the PDFs)}
       schematic_density: {type: [string, number], default: max, description: "drop drawn in the schematic: 'max', 'min' or a density in kg/m^3 (the campaign drop nearest to it)"}
+  visual:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "seeing a drop: its visual run (the drop again with every grain and contact force dumped, penetration/simulation/visual.py), the movie and ParaView/OVITO files of `make movie RHO=<key>`, and the force network of the report's force-chain section"
+    properties:
+      interval_s: {type: number, exclusiveMinimum: 0, default: 0.002, description: "time between the frames of a movie and its ParaView/OVITO files (s; a whole number of drop time steps)"}
+      time_span_s:
+        type: array
+        items: {type: [number, "null"], minimum: 0}
+        minItems: 2
+        maxItems: 2
+        default: [0, null]
+        description: "[start, end] of the frames a movie and its ParaView/OVITO files keep (s since the release; null: to the drop's end); the run dumps the whole drop"
+      colour_by: {type: string, enum: [speed, force], default: speed, description: "what colours the grains of a movie: their speed, or the sum of the contact forces on them"}
+      frame_rate_hz: {type: number, exclusiveMinimum: 0, default: 25, description: frames per second of a movie}
+      network_drops: {type: integer, minimum: 2, default: 10, description: "drops of the force-network section: the campaign's lightest and heaviest and the rest evenly spread over the densities in between, each run again with the visual dump"}
+      network_interval_s: {type: number, exclusiveMinimum: 0, default: 0.001, description: "time between the frames of the force-network statistics (s)"}
+      loaded_excess_factor: {type: number, exclusiveMinimum: 0, default: 1.0, description: "a contact is loaded when its force exceeds that of the same pair at rest by this many times the bed's mean contact force at rest (penetration/analysis/force_network.py)"}
+      early_offset_s: {type: number, minimum: 0, default: 0.005, description: "the force-chain figure's first instant: this long after the first contact (s)"}
   report:
     type: object
     additionalProperties: false

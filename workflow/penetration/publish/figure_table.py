@@ -9,7 +9,8 @@ added here is built by `snakemake` and placed in the report: where report.tex pl
 
 Input paths are relative to the results folder, with placeholders that figures.smk fills in:
 {main_models} (models/window_<ms>ms of the main window), {schematic_drop} and {schematic_key}
-(the drop the schematic draws), {density_key} (expanded to every campaign drop: a list),
+(the drop the schematic draws), {network_light} and {network_heavy} (the force network's
+lightest and heaviest drops), {density_key} (expanded to every campaign drop: a list),
 {ensemble_members} (the replicate drops' table, config beyond.noise_floor.members_csv).
 A path starting with "?" is optional: the input is given only when the file exists.
 
@@ -109,6 +110,11 @@ FIGURES: list[FigureSpec] = [
                {"summary": "beyond/independent_beds/summary.json",
                 "paired": "beyond/independent_beds/paired.csv",
                 "scores": "beyond/independent_beds/scores.csv"}, section="assessment"),
+    FigureSpec("force_chains", "penetration.publish.force_chain_figures:force_chains",
+               {"summary": "force_network/summary.json", "drops": "force_network/drops.csv", "bed": "bed/bed.json",
+                "light_instants": "{network_light}/instants.csv.gz", "heavy_instants": "{network_heavy}/instants.csv.gz",
+                "light_statistics": "{network_light}/statistics.csv",
+                "heavy_statistics": "{network_heavy}/statistics.csv"}, section="assessment"),
     FigureSpec("drop_costs", "drop_costs", {"table": "benchmarks/drop_costs.csv"}, section="appendix"),
 ]
 
@@ -122,6 +128,9 @@ def placeholders(config: dict, density_keys: Sequence[str]) -> dict[str, str]:
         "schematic_key": schematic_key,
         "ensemble_members": config["beyond"]["noise_floor"]["members_csv"] or "",
         "density_key": "{density_key}",
+        # The force-chain figure's two drops: the campaign's lightest and heaviest.
+        "network_light": f"force_network/rho_{pick_density_key(density_keys, 'min')}",
+        "network_heavy": f"force_network/rho_{pick_density_key(density_keys, 'max')}",
     }
 
 

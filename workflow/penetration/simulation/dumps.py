@@ -60,6 +60,48 @@ def read_dump_frames(path: str | Path) -> list[tuple[int, pd.DataFrame]]:
     return frames
 
 
+_FRAME_START = "ITEM: TIMESTEP"
+
+
+def frame_steps(text: str, path: str | Path) -> list[int]:
+    """The time steps of the frames of a dump's text (custom or local), in file order."""
+    lines = text.splitlines()
+    steps = [int(lines[i + 1]) for i, line in enumerate(lines[:-1]) if line == _FRAME_START]
+    if not steps:
+        raise MalformedFileError(f"{path}: no frame in the dump")
+    return steps
+
+
+def read_frames(path: str | Path) -> list[tuple[int, list[str], np.ndarray]]:
+    """The frames of a `dump custom` or `dump local` file as (timestep, column names, values);
+    faster than read_dump_frames on long dumps (the visual dump), with the same checks."""
+    path = Path(path)
+    lines = Path(path).read_text().splitlines()
+    frames, i = [], 0
+    while i < len(lines):
+        try:
+            assert lines[i] == _FRAME_START
+            step, count = int(lines[i + 1]), int(lines[i + 3])
+            assert lines[i + 2].startswith("ITEM: NUMBER OF")
+            header = lines[i + 8]
+            assert header.startswith(("ITEM: ATOMS", "ITEM: ENTRIES"))
+        except (IndexError, ValueError, AssertionError):
+            raise MalformedFileError(f"{path}:{i + 1}: truncated or malformed frame header") from None
+        columns = header.split()[2:]
+        body = lines[i + 9: i + 9 + count]
+        values = np.array(" ".join(body).split(), dtype=float) if count else np.empty(0)
+        if len(body) != count or values.size != count * len(columns):
+            raise MalformedFileError(f"{path}:{i + 10}: frame at step {step} is not {count} rows of "
+                                     f"{len(columns)} numbers (truncated?)")
+        if not np.isfinite(values).all():
+            raise MalformedFileError(f"{path}:{i + 10}: NaN or infinite value in frame at step {step}")
+        frames.append((step, columns, values.reshape(count, len(columns))))
+        i += 9 + count
+    if not frames:
+        raise MalformedFileError(f"{path}: empty dump file")
+    return frames
+
+
 def snapshot_table(frame: pd.DataFrame) -> pd.DataFrame:
     """A dump frame as the project's snapshot table: id, type, x_m, y_m, radius_m."""
     table = frame.rename(columns={"x": "x_m", "y": "y_m", "radius": "radius_m"})

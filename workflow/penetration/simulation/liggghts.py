@@ -667,12 +667,13 @@ def raw_rows(trajectory: Path) -> np.ndarray:
                      if line[:1].isdigit()], dtype=float)
 
 
-def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, folder: Path, log_path: Path) -> dict:
+def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, folder: Path, log_path: Path,
+              visual: dict | None = None) -> dict:
     """Run the fall of the intruder up to free_fall_steps (in.drop stage 1) and write its restart,
     its trajectory rows and free_fall.json into `folder`, then its integrity record.
 
     The intruder has the grains' density here: until the first contact its mass does nothing,
-    and each drop resuming from the restart gives it its own (stage 2).
+    and each drop resuming from the restart gives it its own (stage 2). visual: as for drop.
     """
     config = drop_stage(config)
     counts, sim = step_counts(config), config["simulation"]
@@ -690,6 +691,8 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
         variables = (drop_variables(config, density, restart, bed_meta, (x0, y0), tmp)
                      | write_contact_law(config, density, grains, tmp, bed_restart=restart) | mpi_variables
                      | {"stage": 1, "free_fall_steps": steps, "free_fall_restart_file": tmp / "free_fall.restart"})
+        if visual is not None:
+            variables |= visual_variables(visual["every_steps"], tmp)
         result = run_deck(command, DECKS_DIR / "in.drop", variables, Path(log_path).resolve(), tmp)
         _marker(result.log_text, "DROP_FREE_FALL", log_path)
         check_in_plane(float(_marker(result.log_text, "DROP_DONE", log_path)["z_extent"]), "free fall", log_path)
@@ -710,6 +713,7 @@ def free_fall(config: dict, restart: Path, grains_csv: Path, bed_meta: dict, fol
         for name in ("free_fall.restart", "trajectory.txt"):
             with atomic_path(folder / name) as out:
                 shutil.copyfile(tmp / name, out)
+        _keep_visual_dumps(visual, tmp)
         write_json(folder / "free_fall.json", meta)
         write_record(folder, list(FREE_FALL_FILES), {"steps": steps}, "free fall job")
     return meta
@@ -724,8 +728,29 @@ def deck_command(executable: str | list[str], deck: Path, variables: dict[str, o
     return args
 
 
+# The visual dump (in.drop's label visual_dump): its files in the run folder, by the keys of `visual`.
+VISUAL_DUMP_NAMES = {"grains": "visual_grains.dump", "contacts": "visual_contacts.dump"}
+
+
+def visual_variables(every_steps: int, workdir: Path) -> dict[str, object]:
+    """The -var values of the visual dump: every `every_steps` steps, into the run folder."""
+    if every_steps < 1:
+        raise ValueError(f"visual dump every {every_steps} steps: must be at least 1")
+    return {"visual_steps": every_steps,
+            "visual_grains_file": Path(workdir) / VISUAL_DUMP_NAMES["grains"],
+            "visual_contacts_file": Path(workdir) / VISUAL_DUMP_NAMES["contacts"]}
+
+
+def _keep_visual_dumps(visual: dict | None, workdir: Path) -> None:
+    """Copy the visual dump's files out of the run folder to the paths `visual` names."""
+    for key, name in VISUAL_DUMP_NAMES.items() if visual is not None else ():
+        with atomic_path(visual[key]) as out:
+            shutil.copyfile(Path(workdir) / name, out)
+
+
 def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, bed_meta: dict,
-         outputs: dict[str, Path], log_path: Path, free_fall_folder: Path | None = None) -> dict:
+         outputs: dict[str, Path], log_path: Path, free_fall_folder: Path | None = None,
+         visual: dict | None = None) -> dict:
     """Drop the intruder of one density; write raw trajectory rows, block speeds, snapshots, stop record.
 
     outputs: trajectory, blocks, stop, snapshot_mid, snapshot_final, in one folder under the
@@ -733,6 +758,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
     with the drops' time step (simulation.drop_timestep_s, see steps.drop_stage).
     free_fall_folder: the shared free fall (drop.shared_free_fall) the drop resumes from; its rows
     become the first rows of the drop's trajectory.
+    visual: {"every_steps": N, "grains": path, "contacts": path}: also write the visual dump
+    (grains, and contacts with their forces, every N steps) to those paths (simulation/visual.py).
     """
     if {key: Path(path) for key, path in outputs.items()} != drop_outputs(Path(outputs["stop"]).parent):
         raise ValueError(f"drop outputs {outputs} are not {DROP_OUTPUT_NAMES} in one folder")
@@ -760,6 +787,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             variables |= write_contact_law(config, density_kg_m3, grains, tmp, bed_restart=None) | {
                 "stage": 2, "restart_file": Path(free_fall_folder).resolve() / "free_fall.restart",
                 "first_block_rest_steps": counts["block_steps"] - fall["steps"]}
+        if visual is not None:
+            variables |= visual_variables(visual["every_steps"], tmp)
         result = run_deck(command, DECKS_DIR / "in.drop", variables | mpi_variables,
                           Path(log_path).resolve(), tmp)
         if fall is not None:
@@ -770,6 +799,8 @@ def drop(config: dict, density_kg_m3: float, restart: Path, grains_csv: Path, be
             "liggghts_version": dumps.liggghts_version(result.log_text)}
         if fall is not None:
             extra["shared_free_fall_steps"] = fall["steps"]
+        # Before finish_drop, whose integrity record marks the folder complete.
+        _keep_visual_dumps(visual, tmp)
         record = finish_drop(result, tmp, outputs, config, density_kg_m3, (x0, y0), bed_meta, log_path, extra)
     return record
 

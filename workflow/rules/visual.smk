@@ -1,0 +1,202 @@
+# Seeing a drop: its visual run (the drop again, with every grain and contact force dumped), the
+# movie and ParaView/OVITO files of `make movie RHO=<key>`, and the report's force network.
+# The campaign's drop folders are only read: each visual run checks that it is the drop itself.
+from penetration.analysis.force_network import spread_keys
+from penetration.publish.movie import movie_format
+
+VISUAL = f"{RESULTS}/visual"
+NETWORK = f"{RESULTS}/force_network"
+MOVIE_FORMAT = movie_format()
+# The drops of the force-network section: lightest, heaviest, and evenly spread between.
+NETWORK_KEYS = spread_keys(
+    DENSITY_KEYS, list(CAMPAIGN["density_kg_m3"]), config["visual"]["network_drops"]
+)
+
+
+
+def movie_targets(request):
+    """The files of `make movie RHO=<key>`: movie, ParaView files and OVITO's picture of that drop."""
+    # --config parses 10.500 as the number 10.5: the key is its three-decimal form.
+    key = f"{float(request):.3f}" if isinstance(request, (int, float)) else str(request)
+    if key not in DENSITY_KEYS:
+        raise WorkflowError(
+            f"movie={request}: no drop of the campaign has the density key '{key}' "
+            f"(its keys look like {DENSITY_KEYS[0]}: ls {RESULTS}/drops)"
+        )
+    folder = f"{VISUAL}/rho_{key}"
+    return dict(
+        movie=f"{folder}/movie.{MOVIE_FORMAT}",
+        paraview=f"{folder}/paraview",
+        ovito=f"{folder}/ovito.png",
+    )
+
+
+MOVIE_TARGETS = movie_targets(MOVIE_REQUEST) if MOVIE_REQUEST is not None else {}
+
+
+def visual_drop_inputs(wildcards):
+    """The drop's bed (as its engine reads it), decks and finished drop folder."""
+    bed = f"{RESULTS}/{engines.drop_bed_folder(bed_of_drop(wildcards), config)}"
+    drop = f"{RESULTS}/drops/rho_{wildcards.density_key}"
+    return dict(
+        restart=f"{bed}/bed.restart",
+        grains=f"{bed}/grains.csv",
+        meta=f"{bed}/bed.json",
+        drop_record=f"{drop}/integrity.json",
+    )
+
+
+rule visual_drop:
+    input:
+        unpack(visual_drop_inputs),
+        decks=LIGGGHTS_DROP_DECKS,
+        code=script_code("visual_drop"),
+    output:
+        grains=f"{VISUAL}/rho_{{density_key}}/grains.dump",
+        contacts=f"{VISUAL}/rho_{{density_key}}/contacts.dump",
+        trajectory=f"{VISUAL}/rho_{{density_key}}/trajectory.txt",
+        record=f"{VISUAL}/rho_{{density_key}}/visual.json",
+        # Written last (penetration/simulation/visual.py).
+        integrity=f"{VISUAL}/rho_{{density_key}}/integrity.json",
+    log:
+        liggghts=f"{RESULTS}/logs/visual/rho_{{density_key}}.log",
+        runner=f"{RESULTS}/logs/visual/rho_{{density_key}}.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/visual/rho_{{density_key}}.tsv"
+    resources:
+        **simulation_resources(config, "drop"),
+    params:
+        settings=identity.drop_settings(config),
+        interval_s=config["visual"]["interval_s"],
+    script:
+        "../scripts/visual_drop.py"
+
+
+rule movie:
+    input:
+        grains=rules.visual_drop.output.grains,
+        contacts=rules.visual_drop.output.contacts,
+        record=rules.visual_drop.output.record,
+        bed=lambda wildcards: visual_drop_inputs(wildcards)["meta"],
+        code=script_code("movie"),
+    output:
+        movie=f"{VISUAL}/rho_{{density_key}}/movie.{MOVIE_FORMAT}",
+    log:
+        f"{RESULTS}/logs/visual/rho_{{density_key}}.movie.log",
+    resources:
+        runtime=10,
+        mem_mb=3000,
+        cpus_per_task=1,
+    params:
+        visual=config["visual"],
+    script:
+        "../scripts/movie.py"
+
+
+rule paraview_files:
+    input:
+        grains=rules.visual_drop.output.grains,
+        contacts=rules.visual_drop.output.contacts,
+        record=rules.visual_drop.output.record,
+        code=script_code("paraview_files"),
+    output:
+        folder=directory(f"{VISUAL}/rho_{{density_key}}/paraview"),
+    log:
+        f"{RESULTS}/logs/visual/rho_{{density_key}}.paraview.log",
+    resources:
+        runtime=10,
+        mem_mb=3000,
+        cpus_per_task=1,
+    params:
+        visual=config["visual"],
+    script:
+        "../scripts/paraview_files.py"
+
+
+rule ovito_screenshot:
+    # Opens the ParaView files in OVITO (headless, its Tachyon renderer) and saves a picture.
+    input:
+        folder=rules.paraview_files.output.folder,
+        code=script_code("ovito_screenshot"),
+    output:
+        png=f"{VISUAL}/rho_{{density_key}}/ovito.png",
+    log:
+        f"{RESULTS}/logs/visual/rho_{{density_key}}.ovito.log",
+    resources:
+        runtime=5,
+        mem_mb=2000,
+        cpus_per_task=1,
+    script:
+        "../scripts/ovito_screenshot.py"
+
+
+rule force_network:
+    # One network drop run again with the visual dump (into a temporary folder: the dump is large)
+    # and reduced to its network statistics per frame and its contacts at three instants.
+    input:
+        unpack(visual_drop_inputs),
+        drops=f"{RESULTS}/dataset/drops.csv",
+        decks=LIGGGHTS_DROP_DECKS,
+        code=script_code("force_network"),
+    output:
+        statistics=f"{NETWORK}/rho_{{density_key}}/statistics.csv",
+        instants=f"{NETWORK}/rho_{{density_key}}/instants.csv.gz",
+        record=f"{NETWORK}/rho_{{density_key}}/visual.json",
+    log:
+        liggghts=f"{RESULTS}/logs/force_network/rho_{{density_key}}.log",
+        runner=f"{RESULTS}/logs/force_network/rho_{{density_key}}.runner.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/force_network/rho_{{density_key}}.tsv"
+    resources:
+        **simulation_resources(config, "drop"),
+    params:
+        settings=identity.drop_settings(config),
+        visual=config["visual"],
+        window_s=config["features"]["main_window_s"],
+    script:
+        "../scripts/force_network.py"
+
+
+rule force_chains:
+    # The network drops together: their chain depth and y at the end of the window against d_pen.
+    input:
+        statistics=expand(rules.force_network.output.statistics, density_key=NETWORK_KEYS),
+        instants=expand(rules.force_network.output.instants, density_key=NETWORK_KEYS),
+        drops=f"{RESULTS}/dataset/drops.csv",
+        features=f"{RESULTS}/dataset/features.csv",
+        code=script_code("force_chains"),
+    output:
+        drops=f"{NETWORK}/drops.csv",
+        summary=f"{NETWORK}/summary.json",
+    log:
+        f"{RESULTS}/logs/force_network/force_chains.log",
+    resources:
+        runtime=5,
+        mem_mb=2000,
+        cpus_per_task=1,
+    params:
+        density_keys=NETWORK_KEYS,
+        window_s=config["features"]["main_window_s"],
+        early_offset_s=config["visual"]["early_offset_s"],
+    script:
+        "../scripts/force_chains.py"
+
+
+rule tex_force_chains:
+    input:
+        summary=rules.force_chains.output.summary,
+        drops=rules.force_chains.output.drops,
+        records=expand(rules.force_network.output.record, density_key=NETWORK_KEYS),
+        code=script_code("tex_force_chains"),
+    output:
+        tex=f"{RESULTS}/report/generated/force_chains.tex",
+    log:
+        f"{RESULTS}/logs/figures/tex_force_chains.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
+        cpus_per_task=1,
+    params:
+        excess_factor=config["visual"]["loaded_excess_factor"],
+    script:
+        "../scripts/tex_force_chains.py"

@@ -1,0 +1,16 @@
+"""Snakemake adapter of rule tex_force_chains: the report's force-network numbers."""
+from penetration.publish import force_chain_report
+from penetration.runtime import logged, read_csv, read_json
+
+
+def main(snakemake):
+    with logged(snakemake.log[0]) as log:
+        records = [read_json(path) for path in snakemake.input.records]
+        force_chain_report.write_force_chains_tex(read_json(snakemake.input.summary),
+                                                  read_csv(snakemake.input.drops, dtype={"density_key": str}),
+                                                  records, snakemake.params.excess_factor, snakemake.output.tex)
+        log.info("force-chain TeX of %d drops", len(records))
+
+
+if __name__ == "__main__":
+    main(snakemake)  # noqa: F821 - injected by Snakemake
