@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from penetration.analysis import force_chains
 from penetration.analysis import force_network as fn
 from penetration.runtime import MalformedFileError
 from penetration.simulation import dumps
@@ -107,8 +108,8 @@ def test_instants_time_span_and_spread_keys():
     assert fn.instant_times_s(0.0277, 0.05, 0.24, 0.005) == pytest.approx(
         {"early": 0.0327, "window_end": 0.05, "deepest": 0.24})
     keys = [f"{d:.3f}" for d in (30, 10, 20, 45, 15)]
-    assert fn.spread_keys(keys, [30, 10, 20, 45, 15], 3) == ["10.000", "20.000", "45.000"]
-    assert fn.spread_keys(keys, [30, 10, 20, 45, 15], 9) == ["10.000", "15.000", "20.000", "30.000", "45.000"]
+    assert force_chains.spread_keys(keys, [30, 10, 20, 45, 15], 3) == ["10.000", "20.000", "45.000"]
+    assert force_chains.spread_keys(keys, [30, 10, 20, 45, 15], 9) == ["10.000", "15.000", "20.000", "30.000", "45.000"]
 
 
 def test_in_span_keeps_the_frames_inside_and_refuses_an_empty_span(folder):
@@ -119,14 +120,33 @@ def test_in_span_keeps_the_frames_inside_and_refuses_an_empty_span(folder):
         fn.in_span(frames, (0.002, 0.003))
 
 
+def test_the_network_drops_table_reads_each_drop_at_the_end_of_the_window():
+    statistics = pd.DataFrame({"time_s": [0.0, 0.049, 0.0502, 0.06], "intruder_y_m": [0.1, 0.09, 0.08, 0.07],
+                               "chain_depth_m": [np.nan, 0.03, 0.0755, 0.01],
+                               "coordination_number": [3.4, 2.9, 2.7, 2.8],
+                               "top_decile_force_fraction": [0.35, 0.3, 0.28, 0.3]})
+    drops = pd.DataFrame({"density_key": ["12.000"], "density_kg_m3": [12.0], "penetration_depth_m": [0.02]})
+    features = pd.DataFrame({"density_key": ["12.000", "12.000"], "window_s": [0.02, 0.05], "y_m": [0.11, 0.105]})
+    table = force_chains.network_drops(["12.000"], [statistics], drops, features, window_s=0.05,
+                                       intruder_radius_m=0.001)
+    row = table.iloc[0]
+    assert row["y_at_window_end_m"] == 0.105                  # from the 50 ms window, not the 20 ms one
+    assert row["chain_depth_at_window_end_m"] == 0.0755       # the frame at 50.2 ms, the nearest
+    assert row["chain_bottom_height_at_window_end_m"] == pytest.approx(0.08 - 0.001 - 0.0755)
+    assert row["coordination_at_window_end"] == 2.7 and row["max_chain_depth_m"] == 0.0755
+    assert row["chain_bottom_height_at_window_end_m"] < force_chains.FLOOR_REACH_M
+
+
 def test_the_summary_correlations_are_pearson_r():
     drops = pd.DataFrame({"penetration_depth_m": [1.0, 2.0, 3.0, 4.0],
                           "chain_depth_at_window_end_m": [2.0, 4.0, 6.0, 8.0],
+                          "chain_bottom_height_at_window_end_m": [0.001, 0.01, 0.003, 0.02],
                           "y_at_window_end_m": [4.0, 3.0, 2.5, 1.0]})
-    result = fn.summary(drops)
+    result = force_chains.summary(drops)
     assert result["chain_depth"]["pearson_r"] == pytest.approx(1.0)
     r = np.corrcoef(drops["y_at_window_end_m"], drops["penetration_depth_m"])[0, 1]
     assert result["y_at_window_end"] == pytest.approx({"pearson_r": r, "r_squared": r * r})
+    assert result["chain_reaches_floor"] == 2                  # under 4 mm above the floor
 
 
 def test_a_truncated_dump_is_refused_naming_the_file(tmp_path):

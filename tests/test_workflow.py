@@ -420,3 +420,66 @@ def test_make_verify_reruns_a_shipped_drop_bit_identically(reduced_run):
     assert result.returncode == 0, result.stdout + result.stderr
     assert "verify: 5 of 5 files identical" in result.stdout, result.stdout
     assert "seed 3" in result.stdout
+
+
+@pytest.mark.e2e
+def test_the_force_network_drops_are_the_drops_themselves_and_reach_the_report(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    drops = pd.read_csv(out / "dataset" / "drops.csv", dtype={"density_key": str})
+    lightest, heaviest = drops.sort_values("density_kg_m3")["density_key"].iloc[[0, -1]]
+    summary = json.loads((out / "force_network" / "summary.json").read_text())
+    assert summary["keys"] == [lightest, heaviest]
+    for key in summary["keys"]:
+        record = json.loads((out / "force_network" / f"rho_{key}" / "visual.json").read_text())
+        assert record["same_as_drop"] and record["files_differing_from_drop"] == []
+        stop = json.loads((out / "drops" / f"rho_{key}" / "stop.json").read_text())
+        # A frame every network interval from the release to the drop's last step.
+        assert record["frames"] == round(stop["physical_time_s"] / config["visual"]["network_interval_s"]) + 1
+        statistics = pd.read_csv(out / "force_network" / f"rho_{key}" / "statistics.csv")
+        assert len(statistics) == record["frames"]
+        assert statistics["chain_contacts"].iloc[0] == 0 and statistics["chain_contacts"].max() > 0
+        assert (statistics["coordination_number"] > 0).all()
+        instants = pd.read_csv(out / "force_network" / f"rho_{key}" / "instants.csv.gz")
+        assert sorted(instants["instant"].unique()) == ["deepest", "early", "window_end"]
+    text = subprocess.run(["pdftotext", str(out / "report" / "report.pdf"), "-"], capture_output=True,
+                          text=True, check=True).stdout
+    assert "The force network." in text
+    assert f"{abs(summary['chain_depth']['pearson_r']):.2f}" in text
+
+
+@pytest.mark.e2e
+def test_make_movie_reruns_only_that_drop_and_its_files_open_in_ovito(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    key = pd.read_csv(out / "campaign" / "densities.csv", dtype={"density_key": str}).density_key.iloc[0]
+    drop_folder = out / "drops" / f"rho_{key}"
+    before = {path.name: (path.stat().st_mtime_ns, path.read_bytes()) for path in drop_folder.iterdir()}
+    # As `make movie RHO=...` passes it: --config reads a key like 12.500 as the number 12.5.
+    request = f"movie={float(key):g}"
+    dry = snakemake(workdir, "-n", "--config", request)
+    assert planned_jobs(dry.stdout) == {"visual_drop": 1, "movie": 1, "paraview_files": 1, "ovito_screenshot": 1,
+                                        "all": 1}, dry.stdout[-2000:]
+    snakemake(workdir, "-j2", "--config", request)
+    folder = out / "visual" / f"rho_{key}"
+    record = json.loads((folder / "visual.json").read_text())
+    assert record["same_as_drop"], record["files_differing_from_drop"]
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames", "-of", "csv=p=0", str(folder / "movie.mp4")],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    assert int(probe) == record["frames"] > 10
+    pvd = (folder / "paraview" / "grains.pvd").read_text()
+    assert pvd.count("<DataSet") == record["frames"]
+    assert len(list((folder / "paraview").glob("contacts_*.vtp"))) == record["frames"]
+    assert (folder / "ovito.png").stat().st_size > 5_000
+    assert "OVITO read" in (out / "logs" / "visual" / f"rho_{key}.ovito.log").read_text()
+    after = {path.name: (path.stat().st_mtime_ns, path.read_bytes()) for path in drop_folder.iterdir()}
+    assert after == before, "the campaign's drop folder was touched"
+
+
+@pytest.mark.e2e
+def test_a_movie_of_a_density_the_campaign_has_not_is_refused_before_any_job(reduced_run):
+    workdir, _ = reduced_run
+    result = snakemake(workdir, "-n", "--config", "movie=99.999", check=False)
+    assert result.returncode != 0
+    assert "movie=99.999: no drop of the campaign has the density key '99.999'" in result.stdout + result.stderr

@@ -1,17 +1,14 @@
 # Seeing a drop: its visual run (the drop again, with every grain and contact force dumped), the
 # movie and ParaView/OVITO files of `make movie RHO=<key>`, and the report's force network.
 # The campaign's drop folders are only read: each visual run checks that it is the drop itself.
-from penetration.analysis.force_network import spread_keys
+from penetration.analysis.force_chains import spread_keys
 from penetration.publish.movie import movie_format
 
 VISUAL = f"{RESULTS}/visual"
 NETWORK = f"{RESULTS}/force_network"
 MOVIE_FORMAT = movie_format()
 # The drops of the force-network section: lightest, heaviest, and evenly spread between.
-NETWORK_KEYS = spread_keys(
-    DENSITY_KEYS, list(CAMPAIGN["density_kg_m3"]), config["visual"]["network_drops"]
-)
-
+NETWORK_KEYS = spread_keys(DENSITY_KEYS, list(CAMPAIGN["density_kg_m3"]), config["visual"]["network_drops"])
 
 
 def movie_targets(request):
@@ -178,6 +175,7 @@ rule force_chains:
         density_keys=NETWORK_KEYS,
         window_s=config["features"]["main_window_s"],
         early_offset_s=config["visual"]["early_offset_s"],
+        intruder_radius_m=config["drop"]["intruder_radius_m"],
     script:
         "../scripts/force_chains.py"
 

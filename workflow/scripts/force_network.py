@@ -28,7 +28,8 @@ def main(snakemake):
         with atomic_path(snakemake.output.statistics) as path:
             statistics.to_csv(path, index=False, float_format="%.9g")
         with atomic_path(snakemake.output.instants) as path:
-            instants.to_csv(path, index=False, float_format="%.7g", compression="gzip")
+            # mtime 0: the same network gives the same bytes.
+            instants.to_csv(path, index=False, float_format="%.7g", compression={"method": "gzip", "mtime": 0})
         write_json(snakemake.output.record, record)
         log.info("rho = %s: %d frames; the drop itself: %s", key, len(frames), record["same_as_drop"])
 

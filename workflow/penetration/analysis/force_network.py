@@ -222,17 +222,9 @@ def network_table(frame: Frame, rest: RestState, excess_factor: float) -> pd.Dat
     })
 
 
-# ------------------------------------------------------------------- the report's network drops
+# ------------------------------------------------------------- a drop's network at its instants
 
 INSTANTS = ("early", "window_end", "deepest")
-
-
-def spread_keys(density_keys: list[str], densities: list[float], count: int) -> list[str]:
-    """`count` drops evenly spread over the densities' ranks: the lightest, the heaviest and the
-    rest between them (fewer when there are fewer drops)."""
-    order = np.argsort(np.asarray(densities, dtype=float), kind="stable")
-    picks = np.unique(np.round(np.linspace(0, len(order) - 1, min(count, len(order)))).astype(int))
-    return [density_keys[i] for i in order[picks]]
 
 
 def instant_times_s(contact_time_s: float, window_s: float, deepest_time_s: float,
@@ -254,17 +246,6 @@ def drop_network(frames: list[Frame], times_s: dict[str, float], excess_factor: 
             instant=instant, time_s=frame.time_s, intruder_x_m=row["x"], intruder_y_m=row["y"],
             intruder_radius_m=row["radius"]))
     return statistics(frames, excess_factor), pd.concat(tables, ignore_index=True)
-
-
-def summary(drops: pd.DataFrame) -> dict:
-    """How the chain depth at the end of the window and y there follow d_pen over the network
-    drops: Pearson r of each with penetration_depth_m, and the R^2 of a straight line."""
-    def fit(column: str) -> dict:
-        r = float(np.corrcoef(drops[column], drops["penetration_depth_m"])[0, 1])
-        return {"pearson_r": r, "r_squared": r * r}
-
-    return {"drops": int(len(drops)), "chain_depth": fit("chain_depth_at_window_end_m"),
-            "y_at_window_end": fit("y_at_window_end_m")}
 
 
 def in_span(frames: list[Frame], span_s: tuple[float | None, float | None]) -> list[Frame]:

@@ -64,12 +64,13 @@ def run(settings: dict, density_kg_m3: float, bed_folder: Path, drop_folder: Pat
     with tempfile.TemporaryDirectory(prefix=".visual-", dir=out_folder) as tmp:
         tmp = Path(tmp)
         parts = {"grains": [], "contacts": []}
-        free_fall_folder = None
+        free_fall_folder, free_fall_cpu_s = None, 0.0
         if liggghts.shared_free_fall(settings):
             free_fall_folder = tmp / "free_fall"
             visual = {"every_steps": steps, "grains": tmp / "free_fall.grains", "contacts": tmp / "free_fall.contacts"}
-            liggghts.free_fall(settings, bed_folder / "bed.restart", bed_folder / "grains.csv", meta,
-                               free_fall_folder, Path(log_path).with_suffix(".free_fall.log"), visual=visual)
+            free_fall_cpu_s = liggghts.free_fall(settings, bed_folder / "bed.restart", bed_folder / "grains.csv", meta,
+                                                 free_fall_folder, Path(log_path).with_suffix(".free_fall.log"),
+                                                 visual=visual)["cpu_time_s"]
             parts["grains"].append(visual["grains"])
             parts["contacts"].append(visual["contacts"])
         visual = {"every_steps": steps, "grains": tmp / "drop.grains", "contacts": tmp / "drop.contacts"}
@@ -99,6 +100,8 @@ def run(settings: dict, density_kg_m3: float, bed_folder: Path, drop_folder: Pat
         "files_differing_from_drop": differing,
         "stop_reason": stop["stop_reason"],
         "cpu_time_s": stop["cpu_time_s"],
+        # The shared free fall, run again with the dump (0 for drops that fall on their own).
+        "free_fall_cpu_time_s": free_fall_cpu_s,
         "wall_time_s": stop["wall_time_s"],
     }
     if differing:
