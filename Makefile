@@ -90,9 +90,9 @@ adopt-drops: config-file ## Link the drops the campaign SOURCE (a config) ran in
 	@test -n "$(NAME)" -a -n "$(SOURCE)" || { echo "make adopt-drops NAME=<study> SOURCE=<config of the campaign that ran them>" >&2; exit 2; }
 	$(PYTHON) workflow/tools/adopt_study.py --configfile $(CONFIG) --study $(NAME) --source $(SOURCE)
 
-movie: setup config-file ## The movie (MP4; GIF without ffmpeg), ParaView/OVITO files and an OVITO picture of the drop RHO=<key>: reruns that drop with the visual dump
-	@test -n "$(RHO)" || { echo "make movie RHO=<density key of a campaign drop, e.g. 27.125>" >&2; exit 2; }
-	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS) --config movie=$(RHO)
+movie: setup config-file ## The movie (MP4; GIF without ffmpeg), ParaView/OVITO files and an OVITO picture of the drop RHO=<key> (of the study NAME: its study key): reruns that drop with the visual dump
+	@test -n "$(RHO)" || { echo "make movie RHO=<density key of a campaign drop, e.g. 27.125> [NAME=<study> RHO=<its study key>]" >&2; exit 2; }
+	$(SNAKEMAKE) --configfile $(CONFIG) -j $(JOBS) $(SNAKEMAKE_FLAGS) --config movie=$(RHO) $(if $(NAME),study=$(NAME))
 
 records: config-file ## Record (sha256, size) finished drops and beds that have no integrity record, after checking their files
 	$(PYTHON) workflow/tools/records.py --configfile $(CONFIG)

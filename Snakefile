@@ -50,4 +50,4 @@ CAMPAIGN_TARGETS = dict(
 rule all:
     default_target: True
     input:
-        **(STUDY_TARGETS if STUDY else MOVIE_TARGETS if MOVIE_REQUEST is not None else CAMPAIGN_TARGETS),
+        **(MOVIE_TARGETS if MOVIE_REQUEST is not None else STUDY_TARGETS if STUDY else CAMPAIGN_TARGETS),

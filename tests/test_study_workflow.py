@@ -132,3 +132,23 @@ def test_status_and_verify_work_on_a_study(study_run):
                             cwd=workdir, capture_output=True, text=True)
     assert verify.returncode == 0, verify.stdout + verify.stderr
     assert "verify: 5 of 5 files identical" in verify.stdout, verify.stdout
+
+
+def test_a_movie_of_a_study_drop_reruns_its_store_drop_identically(study_run):
+    results, path = study_run["results"], study_run["path"]
+    drops = pd.read_csv(results / "studies" / path.stem / "dataset" / "drops.csv", dtype={"density_key": str})
+    row = drops[~drops["in_campaign"]].iloc[0]
+    store_drop = results / row["drop_folder"]
+    before = digests(store_drop)
+    dry = snakemake(study_run["workdir"], "-n", "--config", f"study={path}", f"movie={row['study_key']}")
+    assert planned_jobs(dry.stdout)["visual_drop"] == 1 and f"drop_name={store_drop.name}" in dry.stdout
+    snakemake(study_run["workdir"], "-j2", "--config", f"study={path}", f"movie={row['study_key']}")
+    folder = results / "visual" / store_drop.name
+    record = json.loads((folder / "visual.json").read_text())
+    assert record["same_as_drop"] and record["drop_folder"].endswith(row["drop_folder"])
+    assert record["density_kg_m3"] == row["density_kg_m3"]
+    assert (folder / "movie.mp4").stat().st_size > 10_000 and (folder / "ovito.png").stat().st_size > 5_000
+    assert digests(store_drop) == before, "the store's drop was touched"
+    refused = snakemake(study_run["workdir"], "-n", "--config", f"study={path}", "movie=rho_99.999", check=False)
+    assert refused.returncode != 0 and f"movie=rho_99.999: no drop of the study {path.stem} has that key" in (
+        refused.stdout + refused.stderr)

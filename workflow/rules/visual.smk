@@ -11,8 +11,22 @@ MOVIE_FORMAT = movie_format()
 NETWORK_KEYS = spread_keys(DENSITY_KEYS, list(CAMPAIGN["density_kg_m3"]), config["visual"]["network_drops"])
 
 
-def movie_targets(request):
-    """The files of `make movie RHO=<key>`: movie, ParaView files and OVITO's picture of that drop."""
+# A visual run's folder is named after the drop's folder: rho_<key> for a campaign drop,
+# rho_<key>__<digest> for a study's drop in the store (--config study=<name>).
+VISUAL_DROP_NAME = f"rho_{DENSITY_KEY_PATTERN}(__{identity.DIGEST_PATTERN})?"
+
+
+def movie_drop_name(request):
+    """The drop folder's name of `make movie RHO=<key>` (a campaign density key) or, with a study
+    chosen, `make movie NAME=<study> RHO=<study key>` (a key of its plan, e.g. gap_0.01__rho_27.125)."""
+    if STUDY:
+        planned = {p.drop.key: p for p in STUDY_PLAN}
+        if str(request) not in planned:
+            raise WorkflowError(
+                f"movie={request}: no drop of the study {STUDY.name} has that key "
+                f"(its keys look like {next(iter(planned))}: {STUDY_DIR}/dataset/drops.csv, column study_key)"
+            )
+        return os.path.basename(planned[str(request)].folder)
     # --config parses 10.500 as the number 10.5: the key is its three-decimal form.
     key = f"{float(request):.3f}" if isinstance(request, (int, float)) else str(request)
     if key not in DENSITY_KEYS:
@@ -20,7 +34,30 @@ def movie_targets(request):
             f"movie={request}: no drop of the campaign has the density key '{key}' "
             f"(its keys look like {DENSITY_KEYS[0]}: ls {RESULTS}/drops)"
         )
-    folder = f"{VISUAL}/rho_{key}"
+    return f"rho_{key}"
+
+
+def visual_drop_plan(drop_name):
+    """(settings, bed folder, drop folder) of the drop named so, relative to RESULTS."""
+    if "__" not in drop_name:
+        key = drop_name.removeprefix("rho_")
+        bed = engines.drop_bed_folder(BED_DIRS[BED_OF_KEY.get(key, 0)], config)
+        return identity.drop_settings(config), bed, f"drops/{drop_name}"
+    if drop_name not in STORE_DROP_PLAN:
+        raise WorkflowError(
+            f"visual run of {drop_name}: not a drop of the study given (--config study=<name>)"
+        )
+    planned = STORE_DROP_PLAN[drop_name]
+    return planned.settings, planned.bed_folder, planned.folder
+
+
+def movie_targets(request):
+    """The files of `make movie`: movie, ParaView files and OVITO's picture of that drop."""
+    name = movie_drop_name(request)
+    settings, _, _ = visual_drop_plan(name)
+    if engines.engine(settings) != "liggghts":
+        raise WorkflowError(f"movie={request}: a LAMMPS drop has no visual dump (simulation.engine: lammps)")
+    folder = f"{VISUAL}/{name}"
     return dict(
         movie=f"{folder}/movie.{MOVIE_FORMAT}",
         paraview=f"{folder}/paraview",
@@ -31,16 +68,21 @@ def movie_targets(request):
 MOVIE_TARGETS = movie_targets(MOVIE_REQUEST) if MOVIE_REQUEST is not None else {}
 
 
-def visual_drop_inputs(wildcards):
-    """The drop's bed (as its engine reads it), decks and finished drop folder."""
-    bed = f"{RESULTS}/{engines.drop_bed_folder(bed_of_drop(wildcards), config)}"
-    drop = f"{RESULTS}/drops/rho_{wildcards.density_key}"
+def drop_files(settings_bed_drop):
+    """The bed (as its engine reads it) and the finished drop folder's record of a drop."""
+    _, bed, drop = settings_bed_drop
     return dict(
-        restart=f"{bed}/bed.restart",
-        grains=f"{bed}/grains.csv",
-        meta=f"{bed}/bed.json",
-        drop_record=f"{drop}/integrity.json",
+        restart=f"{RESULTS}/{bed}/bed.restart",
+        grains=f"{RESULTS}/{bed}/grains.csv",
+        meta=f"{RESULTS}/{bed}/bed.json",
+        drop_record=f"{RESULTS}/{drop}/integrity.json",
     )
+
+
+def visual_drop_inputs(wildcards):
+    """Input function of the visual runs: by drop_name (visual_drop) or density_key (force_network)."""
+    name = wildcards.drop_name if "drop_name" in wildcards.keys() else f"rho_{wildcards.density_key}"
+    return drop_files(visual_drop_plan(name))
 
 
 rule visual_drop:
@@ -49,21 +91,23 @@ rule visual_drop:
         decks=LIGGGHTS_DROP_DECKS,
         code=script_code("visual_drop"),
     output:
-        grains=f"{VISUAL}/rho_{{density_key}}/grains.dump",
-        contacts=f"{VISUAL}/rho_{{density_key}}/contacts.dump",
-        trajectory=f"{VISUAL}/rho_{{density_key}}/trajectory.txt",
-        record=f"{VISUAL}/rho_{{density_key}}/visual.json",
+        grains=f"{VISUAL}/{{drop_name}}/grains.dump",
+        contacts=f"{VISUAL}/{{drop_name}}/contacts.dump",
+        trajectory=f"{VISUAL}/{{drop_name}}/trajectory.txt",
+        record=f"{VISUAL}/{{drop_name}}/visual.json",
         # Written last (penetration/simulation/visual.py).
-        integrity=f"{VISUAL}/rho_{{density_key}}/integrity.json",
+        integrity=f"{VISUAL}/{{drop_name}}/integrity.json",
     log:
-        liggghts=f"{RESULTS}/logs/visual/rho_{{density_key}}.log",
-        runner=f"{RESULTS}/logs/visual/rho_{{density_key}}.runner.log",
+        liggghts=f"{RESULTS}/logs/visual/{{drop_name}}.log",
+        runner=f"{RESULTS}/logs/visual/{{drop_name}}.runner.log",
     benchmark:
-        f"{RESULTS}/benchmarks/visual/rho_{{density_key}}.tsv"
+        f"{RESULTS}/benchmarks/visual/{{drop_name}}.tsv"
+    wildcard_constraints:
+        drop_name=VISUAL_DROP_NAME,
     resources:
         **simulation_resources(config, "drop"),
     params:
-        settings=identity.drop_settings(config),
+        settings=lambda wildcards: visual_drop_plan(wildcards.drop_name)[0],
         interval_s=config["visual"]["interval_s"],
     script:
         "../scripts/visual_drop.py"
@@ -77,9 +121,9 @@ rule movie:
         bed=lambda wildcards: visual_drop_inputs(wildcards)["meta"],
         code=script_code("movie"),
     output:
-        movie=f"{VISUAL}/rho_{{density_key}}/movie.{MOVIE_FORMAT}",
+        movie=f"{VISUAL}/{{drop_name}}/movie.{MOVIE_FORMAT}",
     log:
-        f"{RESULTS}/logs/visual/rho_{{density_key}}.movie.log",
+        f"{RESULTS}/logs/visual/{{drop_name}}.movie.log",
     resources:
         runtime=10,
         mem_mb=3000,
@@ -97,9 +141,9 @@ rule paraview_files:
         record=rules.visual_drop.output.record,
         code=script_code("paraview_files"),
     output:
-        folder=directory(f"{VISUAL}/rho_{{density_key}}/paraview"),
+        folder=directory(f"{VISUAL}/{{drop_name}}/paraview"),
     log:
-        f"{RESULTS}/logs/visual/rho_{{density_key}}.paraview.log",
+        f"{RESULTS}/logs/visual/{{drop_name}}.paraview.log",
     resources:
         runtime=10,
         mem_mb=3000,
@@ -116,9 +160,9 @@ rule ovito_screenshot:
         folder=rules.paraview_files.output.folder,
         code=script_code("ovito_screenshot"),
     output:
-        png=f"{VISUAL}/rho_{{density_key}}/ovito.png",
+        png=f"{VISUAL}/{{drop_name}}/ovito.png",
     log:
-        f"{RESULTS}/logs/visual/rho_{{density_key}}.ovito.log",
+        f"{RESULTS}/logs/visual/{{drop_name}}.ovito.log",
     resources:
         runtime=5,
         mem_mb=2000,

@@ -1,4 +1,4 @@
-"""Snakemake adapter: run one campaign drop again with the visual dump (simulation/visual.py)."""
+"""Snakemake adapter: run one drop (the campaign's or a study's) again with the visual dump (simulation/visual.py)."""
 from pathlib import Path
 
 from penetration.runtime import logged
@@ -8,7 +8,9 @@ from penetration.simulation.campaign import parse_density_key
 
 def main(snakemake):
     with logged(snakemake.log.runner) as log:
-        record = visual.run(snakemake.params.settings, parse_density_key(snakemake.wildcards.density_key),
+        # rho_<key> (a campaign drop) or rho_<key>__<digest> (a study's drop in the store)
+        density_key = snakemake.wildcards.drop_name.removeprefix("rho_").split("__")[0]
+        record = visual.run(snakemake.params.settings, parse_density_key(density_key),
                             bed_folder=Path(snakemake.input.restart).parent,
                             drop_folder=Path(snakemake.input.drop_record).parent,
                             out_folder=Path(snakemake.output.record).parent,
