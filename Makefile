@@ -57,7 +57,7 @@ report: setup config-file ## Build the report PDF from cached artifacts (runs on
 
 test: setup lint ## Lint, unit tests, dry-run test and the end-to-end reduced-bed test with the real LIGGGHTS
 	@echo ">> pytest"
-	$(PYTHON) -m pytest -v -rs
+	$(PYTHON) -m pytest -v -rs --durations=15
 
 independent-beds: setup ## The first drops again on a fresh bed each (~1 h), then the shared report compares them
 	@echo ">> independent-bed campaign ($(INDEPENDENT)) with $(JOBS) jobs"
