@@ -23,6 +23,7 @@ from penetration.simulation import lammps, liggghts
 pytestmark = [pytest.mark.integration, pytest.mark.e2e]
 
 from conftest import REDUCED, REPO  # noqa: E402
+from test_workflow import planned_jobs  # noqa: E402
 
 OVERLAY = {"results_dir": "results/reduced_lammps", "simulation": {"engine": "lammps"},
            "drop": {"shared_free_fall": False}}
@@ -208,3 +209,21 @@ def test_the_engine_comparison_pairs_the_drops_and_its_report_quotes_it(engine_s
     assert numbers["EnginesPairs"] == "3"
     assert (tree / "report" / "report.pdf").stat().st_size > 20_000
     assert (tree / "figures" / "engines.png").stat().st_size > 10_000
+
+
+def test_a_lammps_campaigns_report_goes_without_the_force_network(lammps_run):
+    # The force network reruns drops with LIGGGHTS's visual dump: a LAMMPS campaign plans none of
+    # it, and its report says nothing of it (tex_force_chains writes the section's flag, false).
+    workdir = lammps_run["lammps"].parents[1]
+    result = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
+                             "--directory", str(workdir), "--configfile", str(REDUCED), str(workdir / "lammps.yaml"),
+                             "-n"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-3000:]
+    planned = planned_jobs(result.stdout)
+    assert planned.get("report") == 1 and planned.get("tex_force_chains") == 1, planned
+    assert not {"force_network", "force_chains", "figure_force_chains", "visual_drop"} & set(planned), planned
+    made = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory",
+                           str(workdir), "--configfile", str(REDUCED), str(workdir / "lammps.yaml"), "-j1",
+                           "--", "tex_force_chains"], capture_output=True, text=True)
+    assert made.returncode == 0, made.stderr[-3000:]
+    assert "\\ChainAvailablefalse" in (lammps_run["lammps"] / "report" / "generated" / "force_chains.tex").read_text()

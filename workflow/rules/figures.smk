@@ -2,13 +2,15 @@
 # run by the adapter workflow/scripts/figure.py. Every figure is written as PDF (for the LaTeX
 # report) and PNG (for `snakemake --report`). A figure is added to the table, not here.
 from penetration.code_inputs import module_closure
-from penetration.publish.figure_table import FIGURES as FIGURE_TABLE
+from penetration.publish.figure_table import figures_of
 from penetration.publish.figure_table import SECTIONS as FIGURE_SECTIONS
 from penetration.publish.figure_table import placeholders as figure_placeholders
 from penetration.publish.figure_table import resolve_inputs as resolve_figure_inputs
 from penetration.publish.figure_table import settings as figure_settings
 
 FIGURES = f"{RESULTS}/figures"
+# The figure table's entries this campaign draws (a LAMMPS campaign has no force network).
+FIGURE_TABLE = figures_of(config)
 FIGURE_LOGS = f"{RESULTS}/logs/figures"
 FIGURE_DPI = config["figures"]["dpi"]
 # Cluster resources of every figure job (seconds of one CPU each).

@@ -7,6 +7,8 @@ from penetration.publish.movie import movie_format
 VISUAL = f"{RESULTS}/visual"
 NETWORK = f"{RESULTS}/force_network"
 MOVIE_FORMAT = movie_format()
+# The force network needs LIGGGHTS's visual dump: a LAMMPS campaign's report goes without it.
+FORCE_NETWORK = engines.engine(config) == "liggghts"
 # The drops of the force-network section: lightest, heaviest, and evenly spread between.
 NETWORK_KEYS = spread_keys(DENSITY_KEYS, list(CAMPAIGN["density_kg_m3"]), config["visual"]["network_drops"])
 
@@ -224,11 +226,21 @@ rule force_chains:
         "../scripts/force_chains.py"
 
 
-rule tex_force_chains:
-    input:
+def force_chain_tex_inputs(wildcards):
+    """The force network's artifacts; none for a LAMMPS campaign, whose drops have no visual dump
+    (the section then says so)."""
+    if not FORCE_NETWORK:
+        return {}
+    return dict(
         summary=rules.force_chains.output.summary,
         drops=rules.force_chains.output.drops,
         records=expand(rules.force_network.output.record, density_key=NETWORK_KEYS),
+    )
+
+
+rule tex_force_chains:
+    input:
+        unpack(force_chain_tex_inputs),
         code=script_code("tex_force_chains"),
     output:
         tex=f"{RESULTS}/report/generated/force_chains.tex",

@@ -5,6 +5,10 @@ from penetration.runtime import logged, read_csv, read_json
 
 def main(snakemake):
     with logged(snakemake.log[0]) as log:
+        if "summary" not in snakemake.input.keys():
+            force_chain_report.write_unavailable_tex(snakemake.output.tex)
+            log.info("no force network: the campaign's drops are not LIGGGHTS drops")
+            return
         records = [read_json(path) for path in snakemake.input.records]
         force_chain_report.write_force_chains_tex(read_json(snakemake.input.summary),
                                                   read_csv(snakemake.input.drops, dtype={"density_key": str}),

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from penetration.simulation.campaign import pick_density_key
+from penetration.simulation.engines import engine as engine_of
 
 # Settings a drawing function may ask for; figures.smk takes each from the config.
 FIGURE_PARAMS = ("window_s", "early_fraction", "late_fraction", "snapshot_time_s",
@@ -41,6 +42,9 @@ class FigureSpec:
     section: str = "results"        # key of SECTIONS: where in the report, and the HTML report's category
     caption: str = ""               # TeX template under report/; default figures/<name>.tex
     rst_caption: str = ""           # caption of `snakemake --report`; default captions/<name>.rst
+    # The engines whose campaigns draw it (simulation.engine): the force network needs LIGGGHTS's
+    # visual dump.
+    engines: tuple[str, ...] = ("liggghts", "lammps")
 
     @property
     def caption_template(self) -> str:
@@ -114,7 +118,8 @@ FIGURES: list[FigureSpec] = [
                {"summary": "force_network/summary.json", "drops": "force_network/drops.csv", "bed": "bed/bed.json",
                 "light_instants": "{network_light}/instants.csv.gz", "heavy_instants": "{network_heavy}/instants.csv.gz",
                 "light_statistics": "{network_light}/statistics.csv",
-                "heavy_statistics": "{network_heavy}/statistics.csv"}, section="assessment"),
+                "heavy_statistics": "{network_heavy}/statistics.csv"}, section="assessment",
+               engines=("liggghts",)),
     FigureSpec("drop_costs", "drop_costs", {"table": "benchmarks/drop_costs.csv"}, section="appendix"),
 ]
 
@@ -167,6 +172,11 @@ def resolve_inputs(spec: FigureSpec, results: str, values: dict[str, str],
         elif relative and os.path.exists(f"{results}/{relative}"):
             inputs[name] = f"{results}/{relative}"
     return inputs
+
+
+def figures_of(config: dict) -> list[FigureSpec]:
+    """The entries a campaign of this config draws (by its simulation.engine)."""
+    return [spec for spec in FIGURES if engine_of(config) in spec.engines]
 
 
 def figure(name: str) -> FigureSpec:
