@@ -51,6 +51,10 @@ def test_default_and_reduced_configs_are_valid():
     ("models.test_fraction", 1.0, "models.test_fraction"),
     ("models.test_fraction", 0, "models.test_fraction"),
     ("drop.block_time_s", 0.0500005, "drop.block_time_s"),  # not a whole number of steps
+    ("visual.interval_s", 0.0015005, "visual.interval_s"),  # the movie's frames: whole drop steps
+    ("visual.network_interval_s", -0.001, "visual.network_interval_s"),
+    ("visual.time_span_s", [0.2, 0.1], "visual.time_span_s"),
+    ("visual.colour_by", "temperature", "visual.colour_by"),
     ("simulation.drop_timestep_s", 3e-7, "simulation.output_interval_s"),  # 5e-4 / 3e-7 steps
     ("simulation.drop_timestep_s", -2e-6, "simulation.drop_timestep_s"),
     ("simulation.drop_timestep_s", 2.5e-6, "simulation.drop_timestep_s"),  # 20.5 % of the Rayleigh time

@@ -233,6 +233,14 @@ def check_consistency(config: dict) -> None:
              f"config keys 'drop.shared_free_fall' and 'drop.max_blocks' ({drop['max_blocks']}): a shared free fall "
              f"needs at least 2 blocks")
     counts = step_counts(drop_stage(config))
+    # The visual dump's intervals (make movie, the force network) are whole numbers of drop steps.
+    visual = config.get("visual", {})
+    for key in ("interval_s", "network_interval_s"):
+        if key in visual:
+            steps_of(visual[key], drop_stage(config)["simulation"]["timestep_s"], f"visual.{key}")
+    start, end = visual.get("time_span_s", [0, None])
+    _require(start is None or end is None or start < end,
+             f"config key 'visual.time_span_s' = {[start, end]}: the start must come before the end")
     _require(counts["block_steps"] % counts["output_steps"] == 0,
              "config key 'drop.block_time_s' must be a whole number of 'simulation.output_interval_s'")
     _require(counts["snapshot_steps"] % counts["output_steps"] == 0,
