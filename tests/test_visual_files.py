@@ -60,6 +60,18 @@ def test_the_vtp_files_decode_to_the_frame(frames, tmp_path):
     assert arrays["InChain"].ravel().tolist() == [1, 1, 1, 0]
 
 
+def test_a_span_after_the_release_measures_loaded_contacts_from_the_bed_at_rest(frames, tmp_path):
+    rest = fn.RestState.of(frames[0])
+    paraview_files.write(frames[1:], tmp_path / "span", excess_factor=1.0, rest=rest)
+    entry = ET.parse(tmp_path / "span" / "contacts.pvd").getroot().find("Collection").findall("DataSet")[0]
+    arrays = {a.get("Name"): decoded(a) for a in ET.parse(tmp_path / "span" / entry.get("file")).getroot().iter("DataArray")}
+    assert arrays["Loaded"].ravel().tolist() == [1, 1, 1, 0]   # as measured from the release's frame
+    paraview_files.write(frames[1:], tmp_path / "own", excess_factor=1.0)
+    entry = ET.parse(tmp_path / "own" / "contacts.pvd").getroot().find("Collection").findall("DataSet")[0]
+    arrays = {a.get("Name"): decoded(a) for a in ET.parse(tmp_path / "own" / entry.get("file")).getroot().iter("DataArray")}
+    assert arrays["Loaded"].ravel().tolist() == [0, 0, 0, 0]   # the impact's frame taken for rest: nothing added
+
+
 def test_ovito_opens_the_grains_and_renders_a_picture(frames, tmp_path):
     paraview_files.write(frames, tmp_path / "paraview", excess_factor=1.0)
     seen = ovito_render.screenshot(tmp_path / "paraview", tmp_path / "ovito.png", frame=2, size=(160, 160))

@@ -13,7 +13,7 @@ def main(snakemake):
                                                                  record["timestep_s"]), options["time_span_s"])
         bed = read_json(snakemake.input.bed)
         title = (f"rho = {record['density_kg_m3']:g} kg/m^3"
-                 + ("" if record["same_as_drop"] else " (a chaotic neighbour of the campaign's drop)"))
+                 + ("" if record["same_as_drop"] else " (a chaotic neighbour of the drop: see visual.json)"))
         movie.render(frames, bed["y_sup_m"], bed["box_x_m"], snakemake.output.movie, colour_by=options["colour_by"],
                      frame_rate_hz=options["frame_rate_hz"], title=title)
         log.info("%d frames from %.1f to %.1f ms", len(frames), frames[0].time_s * 1e3, frames[-1].time_s * 1e3)

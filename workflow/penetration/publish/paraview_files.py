@@ -93,11 +93,13 @@ def collection(entries: Sequence[tuple[float, str]]) -> str:
             f"<Collection>\n{rows}\n</Collection>\n</VTKFile>\n")
 
 
-def write(frames: list[force_network.Frame], folder: str | Path, excess_factor: float) -> dict[str, Path]:
+def write(frames: list[force_network.Frame], folder: str | Path, excess_factor: float,
+          rest: force_network.RestState | None = None) -> dict[str, Path]:
     """Write the frames' .vtp files and the two .pvd collections into `folder` (each file
-    atomically, the collections last); return the collections' paths."""
+    atomically, the collections last); return the collections' paths. rest: the bed at rest that
+    `Loaded` is measured from (default: the first frame, which must then be the release)."""
     folder = Path(folder)
-    rest = force_network.RestState.of(frames[0])
+    rest = rest or force_network.RestState.of(frames[0])
     entries: dict[str, list[tuple[float, str]]] = {"grains": [], "contacts": []}
     for frame in frames:
         is_loaded = force_network.loaded(frame, rest, excess_factor)
