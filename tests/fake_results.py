@@ -566,6 +566,7 @@ def make_fake_beyond(root: str | Path, config: dict, members: bool = True,
     paths["noise"].write_text(json.dumps(summary, indent=2))
     statistics.to_csv(paths["statistics"], index=False)
     _fake_independent_beds(root, config, drops, paths, rng, available=members)
+    paths.update(_fake_force_network(root, config, drops))
     paths["config"] = config  # the settings used (beyond section with the small overrides)
     return paths
 
@@ -619,3 +620,66 @@ if __name__ == "__main__":
                        "blocks_run", "stop_reason"]].describe())
     print(json.dumps(json.loads((out / "models" / "window_050ms" / "metrics.json").read_text())
                      ["models"], indent=1))
+
+
+def _fake_network_frames(rho: float, trajectory: pd.DataFrame, contact_s: float, end_s: float,
+                         intruder_radius_m: float) -> list:
+    """Visual-dump frames of a toy bed every 5 ms: a column of ten grains under the intruder and
+    five beside it; after contact the intruder pushes on the column, and the loaded part of the
+    column grows and shrinks with time, deeper for a heavier intruder (a flickering chain)."""
+    from penetration.analysis.force_network import Frame
+
+    r = 0.001
+    xy = [(0.05, r + 2 * r * i) for i in range(10)] + [(0.02, r + 2 * r * i) for i in range(5)]
+    pairs = [(i, i + 1) for i in range(9)] + [(i, i + 1) for i in range(10, 14)]
+    rest = [1e-6 * (10 - i) for i in range(9)] + [1e-6 * (5 - i) for i in range(4)]
+    frames = []
+    for step, t in enumerate(np.arange(0.0, end_s + 0.005, 0.005)):
+        y = float(np.interp(t, trajectory["time_s"], trajectory["y_m"]))
+        grains = pd.DataFrame({"id": np.arange(1, 17), "type": [1] * 15 + [2],
+                               "x": [p[0] for p in xy] + [0.05], "y": [p[1] for p in xy] + [y],
+                               "vx": 0.0, "vy": [0.0] * 15 + [-0.1], "radius": [r] * 15 + [intruder_radius_m]})
+        first, second, force = [a for a, _ in pairs], [b for _, b in pairs], list(rest)
+        if t >= contact_s:
+            loaded = min(9, 1 + int(9 * rho / 45 * abs(math.sin(2 * math.pi * (t - contact_s) / 0.02))))
+            push = 5e-6 * rho / 10
+            force = [f + push if 9 - i <= loaded and i < 9 else f for i, f in enumerate(force)]
+            first, second, force = first + [9], second + [15], force + [push]
+        forces = np.column_stack([np.zeros(len(force)), np.asarray(force)])
+        frames.append(Frame(step * 5000, float(t), grains, np.asarray(first), np.asarray(second), forces,
+                            np.full(len(force), 1e-7)))
+    return frames
+
+
+def _fake_force_network(root: Path, config: dict, drops: pd.DataFrame) -> dict[str, Path]:
+    """results/force_network/ as rules force_network and force_chains write it, from toy frames
+    (_fake_network_frames) through the package's own reduction, for the figure and the TeX."""
+    from penetration.analysis import force_chains, force_network
+
+    visual = config["visual"]
+    keys = force_chains.spread_keys(list(drops["density_key"]), list(drops["density_kg_m3"]), visual["network_drops"])
+    window = config["features"]["main_window_s"]
+    statistics = []
+    for key in keys:
+        row = drops.loc[drops["density_key"] == key].iloc[0]
+        trajectory = pd.read_csv(root / "trajectories" / f"rho_{key}.csv.gz")
+        frames = _fake_network_frames(row["density_kg_m3"], trajectory, row["contact_time_kinematic_s"],
+                                      max(row["time_of_max_penetration_s"], window) + 0.005,
+                                      config["drop"]["intruder_radius_m"])
+        times = force_network.instant_times_s(row["contact_time_kinematic_s"], window,
+                                              row["time_of_max_penetration_s"], visual["early_offset_s"])
+        table, instants = force_network.drop_network(frames, times, visual["loaded_excess_factor"])
+        folder = root / "force_network" / f"rho_{key}"
+        folder.mkdir(parents=True, exist_ok=True)
+        table.to_csv(folder / "statistics.csv", index=False)
+        instants.to_csv(folder / "instants.csv.gz", index=False)
+        (folder / "visual.json").write_text(json.dumps({"same_as_drop": True, "cpu_time_s": 1.0}))
+        statistics.append(table)
+    features = read_features(root / "dataset" / "features.csv")
+    network = force_chains.network_drops(keys, statistics, drops, features, window, config["drop"]["intruder_radius_m"])
+    network.to_csv(root / "force_network" / "drops.csv", index=False)
+    summary = force_chains.summary(network, window, visual["early_offset_s"])
+    (root / "force_network" / "summary.json").write_text(json.dumps(summary))
+    return {"network_summary": root / "force_network" / "summary.json",
+            "network_drops": root / "force_network" / "drops.csv",
+            "network_records": [root / "force_network" / f"rho_{key}" / "visual.json" for key in keys]}

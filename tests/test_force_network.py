@@ -138,11 +138,13 @@ def test_the_network_drops_table_reads_each_drop_at_the_end_of_the_window():
 
 
 def test_the_summary_correlations_are_pearson_r():
-    drops = pd.DataFrame({"penetration_depth_m": [1.0, 2.0, 3.0, 4.0],
+    drops = pd.DataFrame({"density_key": ["10.000", "20.000", "30.000", "40.000"],
+                          "penetration_depth_m": [1.0, 2.0, 3.0, 4.0],
                           "chain_depth_at_window_end_m": [2.0, 4.0, 6.0, 8.0],
                           "chain_bottom_height_at_window_end_m": [0.001, 0.01, 0.003, 0.02],
                           "y_at_window_end_m": [4.0, 3.0, 2.5, 1.0]})
-    result = force_chains.summary(drops)
+    result = force_chains.summary(drops, window_s=0.05, early_offset_s=0.005)
+    assert result["keys"] == ["10.000", "20.000", "30.000", "40.000"] and result["window_s"] == 0.05
     assert result["chain_depth"]["pearson_r"] == pytest.approx(1.0)
     r = np.corrcoef(drops["y_at_window_end_m"], drops["penetration_depth_m"])[0, 1]
     assert result["y_at_window_end"] == pytest.approx({"pearson_r": r, "r_squared": r * r})

@@ -158,7 +158,9 @@ rule report:
         beyond_generated=BEYOND_TEX,
         studies=rules.tex_studies.output.tex,
         # The force network (visual.smk, included after this file).
-        force_chains=f"{REPORT_DIR}/generated/force_chains.tex",
+        force_chains=[
+            f"{REPORT_DIR}/generated/{name}.tex" for name in ("force_chains_numbers", "force_chains_table")
+        ],
         study_sections=[
             f"{RESULTS}/studies/{name}/{part}"
             for name, analysis in REPORT_STUDIES

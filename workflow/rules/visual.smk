@@ -2,6 +2,7 @@
 # movie and ParaView/OVITO files of `make movie RHO=<key>`, and the report's force network.
 # The campaign's drop folders are only read: each visual run checks that it is the drop itself.
 from penetration.analysis.force_chains import spread_keys
+from penetration.publish.force_chain_report import FORCE_CHAIN_TEX_NAMES
 from penetration.publish.movie import movie_format
 
 VISUAL = f"{RESULTS}/visual"
@@ -243,7 +244,7 @@ rule tex_force_chains:
         unpack(force_chain_tex_inputs),
         code=script_code("tex_force_chains"),
     output:
-        tex=f"{RESULTS}/report/generated/force_chains.tex",
+        **{name: f"{RESULTS}/report/generated/{name}.tex" for name in FORCE_CHAIN_TEX_NAMES},
     log:
         f"{RESULTS}/logs/figures/tex_force_chains.log",
     resources:

@@ -10,8 +10,7 @@ def main(snakemake):
                                            read_csv(snakemake.input.drops, dtype={"density_key": str}),
                                            read_csv(snakemake.input.features, dtype={"density_key": str}),
                                            p.window_s, p.intruder_radius_m)
-        result = force_chains.summary(table) | {"window_s": p.window_s, "early_offset_s": p.early_offset_s,
-                                                "keys": list(p.density_keys)}
+        result = force_chains.summary(table, p.window_s, p.early_offset_s)
         with atomic_path(snakemake.output.drops) as path:
             table.to_csv(path, index=False, float_format="%.9g")
         write_json(snakemake.output.summary, result)

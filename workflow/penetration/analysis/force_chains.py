@@ -43,10 +43,10 @@ def network_drops(keys: list[str], statistics: list[pd.DataFrame], drops: pd.Dat
     return pd.DataFrame(rows)
 
 
-def summary(drops: pd.DataFrame) -> dict:
+def summary(drops: pd.DataFrame, window_s: float, early_offset_s: float) -> dict:
     """How the chain depth at the end of the window and y there follow d_pen over the network
-    drops (Pearson r with penetration_depth_m, and the R^2 of a straight line), and in how many
-    drops the chain reaches the floor then."""
+    drops (Pearson r with penetration_depth_m, and the R^2 of a straight line), in how many drops
+    the chain reaches the floor then, and the settings and drops it was read with."""
     def fit(column: str) -> dict:
         r = float(np.corrcoef(drops[column], drops["penetration_depth_m"])[0, 1])
         return {"pearson_r": r, "r_squared": r * r}
@@ -54,4 +54,5 @@ def summary(drops: pd.DataFrame) -> dict:
     reaching = drops["chain_bottom_height_at_window_end_m"] < FLOOR_REACH_M
     return {"drops": int(len(drops)), "chain_depth": fit("chain_depth_at_window_end_m"),
             "y_at_window_end": fit("y_at_window_end_m"),
-            "chain_reaches_floor": int(reaching.sum()), "floor_reach_m": FLOOR_REACH_M}
+            "chain_reaches_floor": int(reaching.sum()), "floor_reach_m": FLOOR_REACH_M,
+            "window_s": window_s, "early_offset_s": early_offset_s, "keys": list(drops["density_key"])}
