@@ -38,7 +38,7 @@ def _colour_values(frame: force_network.Frame, colour_by: str) -> np.ndarray:
 
 def _norm(frames: list[force_network.Frame], colour_by: str):
     """One colour scale for the whole movie: log, from the 5th percentile of the positive values
-    of the first frame to the largest value of any frame."""
+    of all frames (at most 4 decades below the top) to the largest value of any frame."""
     values = np.concatenate([_colour_values(frame, colour_by) for frame in frames])
     positive = values[values > 0]
     high = float(positive.max()) if positive.size else 1.0

@@ -1,8 +1,9 @@
 """ParaView/OVITO files of a visual run: one VTK XML PolyData file (.vtp) per frame for the atoms
 and one for the contacts, and a ParaView collection (.pvd) of each that holds the frames' times.
 
-- grains_<step>.vtp: a vertex per atom (grains and the intruder), with Radius (m), Velocity (m/s), Speed (m/s), ContactForce (the sum of
-  the contact-force magnitudes on the atom, N), Id and Intruder;
+- grains_<step>.vtp: a vertex per atom (grains and the intruder), with Radius (m), Velocity
+  (m/s), Speed (m/s), ContactForce (the sum of the contact-force magnitudes on the atom, N), Id
+  and Intruder (1 for the intruder);
 - contacts_<step>.vtp: the atoms' centres as points and a line per pair contact between them,
   with ForceMagnitude (N), Loaded and InChain (0/1: analysis/force_network.py) per line.
 
