@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from penetration.config import load_workflow_config
-from penetration.publish.report import parse_macros, tex_number
+from penetration.publish.report import parse_flags, parse_macros, tex_number
 from penetration.runtime import check_against_record
 from penetration.simulation import lammps, liggghts
 
@@ -226,4 +226,5 @@ def test_a_lammps_campaigns_report_goes_without_the_force_network(lammps_run):
                            str(workdir), "--configfile", str(REDUCED), str(workdir / "lammps.yaml"), "-j1",
                            "--", "tex_force_chains"], capture_output=True, text=True)
     assert made.returncode == 0, made.stderr[-3000:]
-    assert "\\ChainAvailablefalse" in (lammps_run["lammps"] / "report" / "generated" / "force_chains.tex").read_text()
+    numbers = (lammps_run["lammps"] / "report" / "generated" / "force_chains_numbers.tex").read_text()
+    assert parse_flags(numbers) == {"ChainAvailable": False, "ChainAsCloseAsY": False, "ChainAllSameAsDrop": False}
