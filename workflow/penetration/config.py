@@ -18,6 +18,7 @@ import yaml
 from penetration.simulation.steps import ConfigError, drop_stage, step_counts, steps_of  # noqa: F401  (re-exported)
 from penetration.simulation.beds import bed_count
 from penetration.simulation.identity import ABSENT_MEANS
+from penetration.simulation.visual import every_steps
 from penetration.vocabulary import FEATURE_COLUMNS
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
@@ -237,7 +238,7 @@ def check_consistency(config: dict) -> None:
     visual = config.get("visual", {})
     for key in ("interval_s", "network_interval_s"):
         if key in visual:
-            steps_of(visual[key], drop_stage(config)["simulation"]["timestep_s"], f"visual.{key}")
+            every_steps(config, visual[key], f"visual.{key}")
     start, end = visual.get("time_span_s", [0, None])
     _require(start is None or end is None or start < end,
              f"config key 'visual.time_span_s' = {[start, end]}: the start must come before the end")

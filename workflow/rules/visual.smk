@@ -4,6 +4,7 @@
 from penetration.analysis.force_chains import spread_keys
 from penetration.publish.force_chain_report import FORCE_CHAIN_TEX_NAMES
 from penetration.publish.movie import movie_format
+from penetration.simulation.campaign import density_key
 
 VISUAL = f"{RESULTS}/visual"
 NETWORK = f"{RESULTS}/force_network"
@@ -30,8 +31,8 @@ def movie_drop_name(request):
                 f"(its keys look like {next(iter(planned))}: {STUDY_DIR}/dataset/drops.csv, column study_key)"
             )
         return os.path.basename(planned[str(request)].folder)
-    # --config parses 10.500 as the number 10.5: the key is its three-decimal form.
-    key = f"{float(request):.3f}" if isinstance(request, (int, float)) else str(request)
+    # --config parses 10.500 as the number 10.5: the key is its canonical form.
+    key = density_key(request) if isinstance(request, (int, float)) and request > 0 else str(request)
     if key not in DENSITY_KEYS:
         raise WorkflowError(
             f"movie={request}: no drop of the campaign has the density key '{key}' "
@@ -41,24 +42,30 @@ def movie_drop_name(request):
 
 
 def visual_drop_plan(drop_name):
-    """(settings, bed folder, drop folder) of the drop named so, relative to RESULTS."""
+    """The drop named so: its settings, density key, and bed and drop folders relative to RESULTS."""
     if "__" not in drop_name:
         key = drop_name.removeprefix("rho_")
         bed = engines.drop_bed_folder(BED_DIRS[BED_OF_KEY.get(key, 0)], config)
-        return identity.drop_settings(config), bed, f"drops/{drop_name}"
+        return dict(
+            settings=identity.drop_settings(config), density_key=key, bed=bed, drop=f"drops/{drop_name}"
+        )
     if drop_name not in STORE_DROP_PLAN:
         raise WorkflowError(
             f"visual run of {drop_name}: not a drop of the study given (--config study=<name>)"
         )
     planned = STORE_DROP_PLAN[drop_name]
-    return planned.settings, planned.bed_folder, planned.folder
+    return dict(
+        settings=planned.settings,
+        density_key=planned.density_key,
+        bed=planned.bed_folder,
+        drop=planned.folder,
+    )
 
 
 def movie_targets(request):
     """The files of `make movie`: movie, ParaView files and OVITO's picture of that drop."""
     name = movie_drop_name(request)
-    settings, _, _ = visual_drop_plan(name)
-    if engines.engine(settings) != "liggghts":
+    if engines.engine(visual_drop_plan(name)["settings"]) != "liggghts":
         raise WorkflowError(f"movie={request}: a LAMMPS drop has no visual dump (simulation.engine: lammps)")
     folder = f"{VISUAL}/{name}"
     return dict(
@@ -71,9 +78,9 @@ def movie_targets(request):
 MOVIE_TARGETS = movie_targets(MOVIE_REQUEST) if MOVIE_REQUEST is not None else {}
 
 
-def drop_files(settings_bed_drop):
+def drop_files(plan):
     """The bed (as its engine reads it) and the finished drop folder's record of a drop."""
-    _, bed, drop = settings_bed_drop
+    bed, drop = plan["bed"], plan["drop"]
     return dict(
         restart=f"{RESULTS}/{bed}/bed.restart",
         grains=f"{RESULTS}/{bed}/grains.csv",
@@ -110,7 +117,8 @@ rule visual_drop:
     resources:
         **simulation_resources(config, "drop"),
     params:
-        settings=lambda wildcards: visual_drop_plan(wildcards.drop_name)[0],
+        settings=lambda wildcards: visual_drop_plan(wildcards.drop_name)["settings"],
+        density_key=lambda wildcards: visual_drop_plan(wildcards.drop_name)["density_key"],
         interval_s=config["visual"]["interval_s"],
     script:
         "../scripts/visual_drop.py"

@@ -8,9 +8,7 @@ from penetration.simulation.campaign import parse_density_key
 
 def main(snakemake):
     with logged(snakemake.log.runner) as log:
-        # rho_<key> (a campaign drop) or rho_<key>__<digest> (a study's drop in the store)
-        density_key = snakemake.wildcards.drop_name.removeprefix("rho_").split("__")[0]
-        record = visual.run(snakemake.params.settings, parse_density_key(density_key),
+        record = visual.run(snakemake.params.settings, parse_density_key(snakemake.params.density_key),
                             bed_folder=Path(snakemake.input.restart).parent,
                             drop_folder=Path(snakemake.input.drop_record).parent,
                             out_folder=Path(snakemake.output.record).parent,
