@@ -78,6 +78,18 @@ models:
     n_estimators: [100, 300]
     max_depth: [3, 5, 8]
     min_samples_leaf: [1, 2, 4]
+  # Models beside the paper's two (the prediction-interval study's second table), in the same
+  # Pipeline and CV protocol; not rerun triggers of fit_models.
+  hist_gradient_boosting:
+    learning_rate: [0.05, 0.1]
+    max_iter: [100, 300]
+    max_leaf_nodes: [7, 15]
+    min_samples_leaf: [5, 10]
+  gaussian_process:
+    length_scales: [shared, per_feature]
+  k_nearest_neighbours:
+    n_neighbors: [3, 5, 8, 12]
+    weights: [uniform, distance]
   subsets:
     y_only: [y_m]
     y_ay_early_vy: [y_m, ay_early_m_s2, vy_m_s]
@@ -98,6 +110,13 @@ visual:
   network_interval_s: 0.001
   loaded_excess_factor: 1.0
   early_offset_s: 0.005
+
+# An interval for every prediction, and its coverage on four sets of drops (rule prediction_intervals).
+prediction_intervals:
+  confidence_levels: [0.9, 0.68]
+  calibration_fraction: 0.25
+  cv_plus_folds: 10
+  seed: 20261222
 
 report:
   # Studies whose analyses (impact scaling, engine comparison) the report includes, from their shipped trees.

@@ -70,6 +70,17 @@ models:
     n_estimators: [50]
     max_depth: [3, null]
     min_samples_leaf: [1, 2]
+  hist_gradient_boosting:
+    learning_rate: [0.1]
+    max_iter: [50]
+    max_leaf_nodes: [7]
+    min_samples_leaf: [2]
+  gaussian_process:
+    length_scales: [shared]
+  # A CV+ fold of the extrapolation's training drops holds two.
+  k_nearest_neighbours:
+    n_neighbors: [1, 2]
+    weights: [uniform]
   subsets:
     y_only: [y_m]
     y_ay_early_vy: [y_m, ay_early_m_s2, vy_m_s]
@@ -77,6 +88,12 @@ models:
 
 figures:
   dpi: 100
+
+# Prediction intervals from 6 training drops (4 in a K-fold): 1 or 2 calibrate the split conformal,
+# too few for 90 % (which needs 9), and 3 CV+ folds.
+prediction_intervals:
+  confidence_levels: [0.5, 0.25]
+  cv_plus_folds: 3
 
 # The report's force network from two drops (the lightest and the heaviest), each run again with
 # the visual dump.

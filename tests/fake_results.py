@@ -565,17 +565,49 @@ def make_fake_beyond(root: str | Path, config: dict, members: bool = True,
         ucfg["confidence"], source="members.csv" if members else None)
     paths["noise"].write_text(json.dumps(summary, indent=2))
     statistics.to_csv(paths["statistics"], index=False)
-    _fake_independent_beds(root, config, drops, paths, rng, available=members)
+    independent = _fake_independent_beds(root, config, drops, paths, rng, available=members)
+    paths.update(_fake_prediction_intervals(root, config, paths, table, pd.concat(shipped, ignore_index=True),
+                                            independent))
     paths.update(_fake_force_network(root, config, drops))
     paths["config"] = config  # the settings used (beyond section with the small overrides)
     return paths
 
 
+def _fake_prediction_intervals(root: Path, config: dict, paths: dict, table: pd.DataFrame,
+                               shipped: pd.DataFrame, independent: pd.DataFrame | None) -> dict[str, Path]:
+    """results/prediction_intervals/ as rule prediction_intervals writes it, by the package's own
+    study with one-point grids for the further models, 3 CV+ folds and one K-fold repeat."""
+    from penetration.learning import evaluation, prediction_intervals
+
+    config = json.loads(json.dumps(config))
+    config["models"].update(hist_gradient_boosting={"learning_rate": [0.1], "max_iter": [20], "max_leaf_nodes": [7],
+                                                    "min_samples_leaf": [2]},
+                            gaussian_process={"length_scales": ["shared"]},
+                            k_nearest_neighbours={"n_neighbors": [2], "weights": ["uniform"]})
+    config["prediction_intervals"]["cv_plus_folds"] = 3
+    config["beyond"]["uncertainty"]["kfold_repeats"] = 1
+    window = config["features"]["main_window_s"]
+    metrics = json.loads((root / "models" / f"window_{round(window * 1000):03d}ms" / "metrics.json").read_text())
+    noise = json.loads(paths["noise"].read_text())
+    extra = evaluation.extra_table(read_drops(paths["extra_drops"]), read_features(paths["extra_features"]), window)
+    study = prediction_intervals.run(config, table, metrics, shipped, independent, extra,
+                                     pd.read_csv(paths["statistics"]) if noise.get("available") else None)
+    out = root / "prediction_intervals"
+    out.mkdir(parents=True, exist_ok=True)
+    written = {"intervals": out / "intervals.csv.gz", "interval_coverage": out / "coverage.csv",
+               "interval_models": out / "models.csv", "interval_summary": out / "summary.json"}
+    prediction_intervals.write_intervals(written["intervals"], study.intervals)
+    study.coverage.to_csv(written["interval_coverage"], index=False)
+    study.models.to_csv(written["interval_models"], index=False)
+    written["interval_summary"].write_text(json.dumps(study.summary))
+    return written
+
+
 def _fake_independent_beds(root: Path, config: dict, drops: pd.DataFrame, paths: dict, rng,
-                           available: bool) -> None:
+                           available: bool) -> pd.DataFrame | None:
     """beyond/independent_beds/* as rule independent_beds writes them: twins of the first (up to
     30) campaign drops, each on a fake bed of its own; with available=False the "not available"
-    files of a campaign without that run."""
+    files of a campaign without that run. Returns the twins' model table (None without them)."""
     from penetration.learning import bed_comparison
     from penetration.learning import evaluation
 
@@ -589,7 +621,7 @@ def _fake_independent_beds(root: Path, config: dict, drops: pd.DataFrame, paths:
                               ("bootstrap", bed_comparison.BOOTSTRAP_COLUMNS),
                               ("folds", bed_comparison.FOLD_COLUMNS), ("ranking", bed_comparison.RANKING_COLUMNS)):
             pd.DataFrame(columns=columns).to_csv(paths[f"beds_{name}"], index=False)
-        return
+        return None
     bed = json.loads((root / "bed" / "bed.json").read_text())
     first = drops.sort_values("drop_id").head(30)
     twin_drops, twin_features = _fake_drop_rows(list(first["density_kg_m3"]), config, bed["y_sup_m"], rng, 0)
@@ -609,6 +641,7 @@ def _fake_independent_beds(root: Path, config: dict, drops: pd.DataFrame, paths:
     paths["beds_summary"].write_text(json.dumps({"available": True, "source": "fake", **result["summary"]}))
     for name in names[1:]:
         result[name].to_csv(paths[f"beds_{name}"], index=False)
+    return evaluation.campaign_table(twin_drops, twin_features, window)
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ from penetration.operations import costs
 from penetration.publish import assessment_report as beyond_report
 from penetration.publish import bed_report as beds_report
 from penetration.publish import force_chain_report
+from penetration.publish import interval_report
 from penetration.publish import paper_figures as plotting
 from penetration.publish import figure_table, report
 from penetration.analysis.dataset import density_key_of_path, load_stop
@@ -124,6 +125,10 @@ def _write_beyond_tex(root: Path, config: dict, paths: dict) -> dict[str, Path]:
                             *force_chain_report.FORCE_CHAIN_TEX_NAMES)}
     beyond_report.write_beyond_tex(data, outputs)
     beds_report.write_beds_tex(*_load_beds(paths), outputs)
+    # What rule tex_prediction_intervals writes.
+    outputs.update({name: root / "report" / "generated" / f"{name}.tex" for name in interval_report.INTERVAL_TEX_NAMES})
+    interval_report.write_interval_tex(pd.read_csv(paths["interval_coverage"]), pd.read_csv(paths["interval_models"]),
+                                       json.loads(paths["interval_summary"].read_text()), outputs)
     # What rule tex_force_chains writes.
     force_chain_report.write_force_chains_tex(
         json.loads(paths["network_summary"].read_text()), pd.read_csv(paths["network_drops"], dtype={"density_key": str}),
@@ -284,11 +289,12 @@ def test_generated_tables(full_tree):
 
 
 def _generated_numbers(tree) -> list[str]:
-    """The texts of the four generated files of macros and flags."""
+    """The texts of the five generated files of macros and flags."""
     return [tree["tex"]["numbers"].read_text(),
             tree["beyond"]["tex"]["beyond_numbers"].read_text(),
             tree["beyond"]["tex"]["beyond_beds_numbers"].read_text(),
-            tree["beyond"]["tex"]["force_chains_numbers"].read_text()]
+            tree["beyond"]["tex"]["force_chains_numbers"].read_text(),
+            tree["beyond"]["tex"]["intervals_numbers"].read_text()]
 
 
 def _defined_in_report_tex() -> set[str]:
@@ -347,7 +353,7 @@ def test_generated_files_hold_no_prose(full_tree, reduced_tree):
                 assert name in BANNERS or not label.search(_words(value)), (name, value)
         tables = [path for path in [*tree["tex"].values(), *tree["beyond"]["tex"].values()]
                   if path.read_text() not in numbers]
-        assert len(tables) == 9
+        assert len(tables) == 11
         for path in tables:
             sentences = re.findall(r"[a-z]{2}[.!?](?:\s+[A-Z]|\s*$)", _words(path.read_text()),
                                    flags=re.M)

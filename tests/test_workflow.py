@@ -209,6 +209,61 @@ def test_a_model_grid_change_reruns_models_not_drops(reduced_run, tmp_path):
 
 
 @pytest.mark.e2e
+def test_a_further_model_grid_change_reruns_the_intervals_not_the_paper_models(reduced_run, tmp_path):
+    workdir, _ = reduced_run
+    config = yaml.safe_load(REDUCED.read_text())
+    config["models"]["k_nearest_neighbours"]["n_neighbors"] = [1]
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    jobs = planned_jobs(snakemake(workdir, "-n", configfile=changed).stdout)
+    assert jobs.get("prediction_intervals") == 1, jobs
+    assert not {"fit_models", "repeated_kfold", "tex_inputs", "drop", "parse_trajectory"} & set(jobs), jobs
+
+
+@pytest.mark.e2e
+def test_every_prediction_has_an_interval_and_the_report_quotes_its_coverage(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    folder = out / "prediction_intervals"
+    intervals = pd.read_csv(folder / "intervals.csv.gz")
+    coverage = pd.read_csv(folder / "coverage.csv")
+    summary = json.loads((folder / "summary.json").read_text())
+    levels = config["prediction_intervals"]["confidence_levels"]
+    assert summary["paper_predictions_reproduced"] and summary["skipped_sets"] == {}
+    # The reduced campaign has no independent beds; every other set has its drops.
+    assert set(intervals["set"]) == {"test", "kfold", "extrapolation_within", "extrapolation_beyond"}
+    assert intervals["covered"].tolist() == ((intervals["lower_m"] <= intervals["real_m"])
+                                             & (intervals["real_m"] <= intervals["upper_m"])).tolist()
+    assert (intervals["lower_m"] <= intervals["upper_m"]).all()
+    # Every model, each of its methods, both levels, for each test drop; the paper's two point
+    # predictions (CV+: the model on all training drops) are those of predictions.csv.
+    shipped = pd.read_csv(out / "models" / "window_050ms" / "predictions.csv")
+    shipped_test = shipped[shipped["split"] == "test"]
+    test = intervals[intervals["set"] == "test"]
+    assert sorted(test["drop_id"].unique()) == sorted(shipped_test["drop_id"].unique())
+    assert len(test) == len(shipped_test["drop_id"].unique()) * len(levels) * (5 * 2 + 2)
+    for name in ("ridge", "random_forest"):
+        mine = test[(test["model"] == name) & (test["method"] == "cv_plus")].drop_duplicates("drop_id")
+        theirs = shipped_test[shipped_test["model"] == name].set_index("drop_id").loc[mine["drop_id"]]
+        assert mine["predicted_m"].tolist() == theirs["predicted_m"].tolist()
+    # The coverage table is the intervals' own count.
+    for row in coverage.itertuples():
+        group = intervals[(intervals["set"] == row.set) & (intervals["model"] == row.model)
+                          & (intervals["method"] == row.method) & np.isclose(intervals["confidence"], row.confidence)]
+        assert row.coverage == pytest.approx(group["covered"].mean())
+    table = pd.read_csv(folder / "models.csv")
+    assert table["model"].tolist() == ["ridge", "random_forest", "hist_gradient_boosting", "gaussian_process",
+                                       "k_nearest_neighbours"]
+    text = " ".join(subprocess.run(["pdftotext", str(out / "report" / "report.pdf"), "-"], capture_output=True,
+                                   text=True, check=True).stdout.split())
+    assert "How sure is one prediction?" in text
+    headline = coverage[(coverage["set"] == "test") & (coverage["model"] == "random_forest")
+                        & (coverage["method"] == "cv_plus") & np.isclose(coverage["confidence"], max(levels))]
+    quoted = re.search(r"CV\+ interval covers (\d+)\s?% of the test drops", text)
+    assert quoted and int(quoted.group(1)) == round(headline["coverage"].iloc[0] * 100), text[:3000]
+
+
+@pytest.mark.e2e
 def test_a_material_change_reruns_the_settle_and_every_drop(reduced_run, tmp_path):
     workdir, config = reduced_run
     changed_config = yaml.safe_load(REDUCED.read_text())

@@ -300,8 +300,87 @@ MODELS = (Model("ridge", "Ridge", "Ridge"), Model("random_forest", "Random Fores
 MODEL_KEYS = tuple(model.key for model in MODELS)
 MODEL_NAMES = {model.key: model.name for model in MODELS}
 MODEL_MACROS = {model.key: model.macro for model in MODELS}
+# Models beside the paper's two, in the same Pipeline and CV protocol (their grids: config
+# models.<key>); the prediction-interval study compares them in a table of their own.
+FURTHER_MODELS = (
+    Model("hist_gradient_boosting", "Gradient boosting", "Boost"),
+    Model("gaussian_process", "Gaussian process", "GP"),
+    Model("k_nearest_neighbours", "k-nearest neighbours", "KNN", tex_name="$k$-nearest neighbours"),
+)
+FURTHER_MODEL_KEYS = tuple(model.key for model in FURTHER_MODELS)
+ALL_MODEL_KEYS = (*MODEL_KEYS, *FURTHER_MODEL_KEYS)
+
+
+def model(key: str) -> Model:
+    """The vocabulary entry of a model key (the paper's two, then the further ones)."""
+    for entry in (*MODELS, *FURTHER_MODELS):
+        if entry.key == key:
+            return entry
+    raise KeyError(f"'{key}' is not a model of the study ({', '.join(ALL_MODEL_KEYS)})")
+
+
 # The Katsuragi-Durian physics baseline (learning/katsuragi_durian.py), compared beside them.
 PHYSICS_BASELINE = Model("kd", "Katsuragi–Durian", "KD", tex_name="Katsuragi--Durian")
+
+# How a prediction interval is made (learning/prediction_intervals.py): key -> (name, meaning).
+@dataclass(frozen=True)
+class IntervalMethod:
+    key: str
+    name: str                       # on plots and in the report
+    macro: str
+    meaning: str
+
+
+INTERVAL_METHODS = (
+    IntervalMethod("split_conformal", "split conformal", "Split",
+                   "the model fitted on part of the training drops, its residuals on the rest calibrate the interval"),
+    IntervalMethod("cv_plus", "CV+", "CVPlus",
+                   "cross-conformal (jackknife+ over K folds): every training drop calibrates, out of its fold"),
+    IntervalMethod("native", "model's own", "Native",
+                   "the quantile forest's weighted training labels, or the Gaussian process's posterior"),
+)
+INTERVAL_METHOD_KEYS = tuple(method.key for method in INTERVAL_METHODS)
+# The models with an interval of their own (method "native").
+NATIVE_INTERVAL_MODELS = ("random_forest", "gaussian_process")
+
+
+@dataclass(frozen=True)
+class DropSet:
+    """A set of drops whose intervals are scored: key, name (report), what trains and what is predicted."""
+
+    key: str
+    name: str
+    macro: str
+    meaning: str
+
+
+INTERVAL_SETS = (
+    DropSet("test", "test drops", "Test", "the paper's test drops, the models trained on its training drops"),
+    DropSet("kfold", "repeated K-fold", "Kfold", "every campaign drop out of fold, the folds reshuffled per repeat"),
+    DropSet("independent_beds", "independent beds", "Beds",
+            "drops on a bed of their own each, the models trained on the shared bed's training drops"),
+    DropSet("extrapolation_within", "above the training densities", "Above",
+            "campaign drops at or above the extrapolation threshold, trained below it"),
+    DropSet("extrapolation_beyond", "beyond the campaign", "Beyond",
+            "the extra drops outside the campaign's density range, trained below the threshold"),
+)
+INTERVAL_SET_KEYS = tuple(drop_set.key for drop_set in INTERVAL_SETS)
+
+INTERVAL_COLUMNS = (
+    Column("set", "", "the set of drops (INTERVAL_SETS)"),
+    Column("repeat", "1", "repeat of the K-fold (0 for the other sets)"),
+    Column("drop_id", "1", "the drop's id in its dataset"),
+    Column(DENSITY_COLUMN, "kg/m^3", "intruder density (never shown to the models)"),
+    Column("model", "", "the model's key"),
+    Column("method", "", "how the interval is made (INTERVAL_METHODS)"),
+    Column("confidence", "1", "nominal coverage of the interval"),
+    Column("real_m", "m", "the drop's maximum penetration d_pen"),
+    Column("predicted_m", "m", "the model's point prediction of d_pen"),
+    Column("lower_m", "m", "lower end of the interval"),
+    Column("upper_m", "m", "upper end of the interval"),
+    Column("covered", "", "whether real_m lies in [lower_m, upper_m]"),
+    Column("outside_training_range", "", "whether a feature of the drop lies outside its training drops' range"),
+)
 
 # The paper's ±10 % band of relative error (Sec. 4.1, Fig. 6).
 RELATIVE_ERROR_BAND = 0.10

@@ -1,5 +1,7 @@
 # Ridge and Random Forest on the features of each window T_MAX, and the sweep over windows.
-# Uses RESULTS, script_code() and window_ms() from common.smk; logic in penetration/learning/models.py.
+# Uses RESULTS, script_code(), config_sections() and window_ms() from common.smk; logic in
+# penetration/learning/models.py.
+from penetration.vocabulary import FURTHER_MODEL_KEYS
 
 # Every configured window once (main_window_s included), keyed by its directory's ms number.
 MODELS_WINDOW_S_BY_MS = {
@@ -18,11 +20,17 @@ def models_window_s(wildcards):
     return MODELS_WINDOW_S_BY_MS[ms]
 
 
+# The grids of the models beside the paper's two (rule prediction_intervals): not read by the
+# paper's fits, so not their rerun triggers.
+PAPER_MODELS_OMIT = ["models.n_jobs", *(f"models.{key}" for key in FURTHER_MODEL_KEYS)]
+
+
 def models_settings(wildcards):
     """The models section minus what cannot change this window's results: n_jobs (the job's
-    threads set the worker count) and, away from the main window, the subsets (not studied
-    there). Params are rerun triggers, so editing those reruns only the jobs they affect."""
-    settings = {key: value for key, value in config["models"].items() if key != "n_jobs"}
+    threads set the worker count), the further models' grids and, away from the main window,
+    the subsets (not studied there). Params are rerun triggers, so editing those reruns only
+    the jobs they affect."""
+    settings = config_sections("models", omit=PAPER_MODELS_OMIT)["models"]
     if int(wildcards.window_ms) != MODELS_MAIN_WINDOW_MS:
         settings.pop("subsets", None)
     return canonical(settings)

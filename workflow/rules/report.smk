@@ -68,7 +68,7 @@ rule tex_inputs:
             "models",
             "figures",
             "liggghts",
-            omit=["liggghts.executable", "liggghts.mpirun", "liggghts.mpi_ranks"],
+            omit=["liggghts.executable", "liggghts.mpirun", "liggghts.mpi_ranks", *PAPER_MODELS_OMIT],
         ),
     script:
         "../scripts/tex_inputs.py"
@@ -157,6 +157,8 @@ rule report:
         # "Beyond the paper" (beyond.smk, included before this file).
         beyond_generated=BEYOND_TEX,
         studies=rules.tex_studies.output.tex,
+        # Prediction intervals (intervals.smk, included before this file).
+        intervals=INTERVAL_TEX,
         # The force network (visual.smk, included after this file).
         force_chains=[
             f"{REPORT_DIR}/generated/{name}.tex" for name in ("force_chains_numbers", "force_chains_table")

@@ -182,6 +182,34 @@ properties:
           n_estimators: {type: array, minItems: 1, items: {type: integer, minimum: 1}, description: numbers of trees}
           max_depth: {type: array, minItems: 1, items: {type: [integer, "null"], minimum: 1}, description: "maximum tree depths (null: unlimited)"}
           min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}, description: minimum numbers of drops in a leaf}
+      hist_gradient_boosting:
+        type: object
+        additionalProperties: false
+        default: {learning_rate: [0.05, 0.1], max_iter: [100, 300], max_leaf_nodes: [7, 15], min_samples_leaf: [5, 10]}
+        required: [learning_rate, max_iter, max_leaf_nodes, min_samples_leaf]
+        description: "grid of the histogram gradient boosting (no early stopping), a further model of the prediction-interval study (rule prediction_intervals; not a rerun trigger of fit_models)"
+        properties:
+          learning_rate: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, description: shrinkage of each tree's contribution}
+          max_iter: {type: array, minItems: 1, items: {type: integer, minimum: 1}, description: numbers of boosting iterations (trees)}
+          max_leaf_nodes: {type: array, minItems: 1, items: {type: [integer, "null"], minimum: 2}, description: "maximum leaves of a tree (null: unlimited)"}
+          min_samples_leaf: {type: array, minItems: 1, items: {type: integer, minimum: 1}, description: minimum numbers of drops in a leaf}
+      gaussian_process:
+        type: object
+        additionalProperties: false
+        default: {length_scales: [shared, per_feature]}
+        required: [length_scales]
+        description: "grid of the Gaussian process (amplitude x RBF + white noise on the standardised features; the kernel's hyperparameters fitted by maximum marginal likelihood), a further model of the prediction-interval study"
+        properties:
+          length_scales: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [shared, per_feature]}, description: "one RBF length scale for all features, or one per feature (automatic relevance determination)"}
+      k_nearest_neighbours:
+        type: object
+        additionalProperties: false
+        default: {n_neighbors: [3, 5, 8, 12], weights: [uniform, distance]}
+        required: [n_neighbors, weights]
+        description: "grid of k-nearest neighbours on the standardised features, the floor among the further models of the prediction-interval study"
+        properties:
+          n_neighbors: {type: array, minItems: 1, items: {type: integer, minimum: 1}, description: "numbers of neighbours k (at most the training drops of the smallest fit: a CV+ fold of an extrapolation's training set)"}
+          weights: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [uniform, distance]}, description: "how the neighbours' labels are averaged: equally, or by inverse distance"}
       subsets:
         type: object
         minProperties: 1
@@ -219,6 +247,16 @@ properties:
       network_interval_s: {type: number, exclusiveMinimum: 0, default: 0.001, description: "time between the frames of the force-network statistics (s)"}
       loaded_excess_factor: {type: number, exclusiveMinimum: 0, default: 1.0, description: "a contact is loaded when its force exceeds that of the same pair at rest by this many times the bed's mean contact force at rest (penetration/analysis/force_network.py)"}
       early_offset_s: {type: number, minimum: 0, default: 0.005, description: "the force-chain figure's first instant: this long after the first contact (s)"}
+  prediction_intervals:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "an interval for every prediction of every model (split conformal and CV+ through MAPIE, the quantile forest's and the Gaussian process's own), its coverage on the test drops, under the repeated K-fold of beyond.uncertainty, on the independent beds and in the extrapolation of beyond.extrapolation (rule prediction_intervals)"
+    properties:
+      confidence_levels: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, default: [0.9, 0.68], description: "nominal coverages of the intervals; the first is the report's headline"}
+      calibration_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.25, description: "split conformal: the share of the training drops held out to calibrate (the model is fitted on the rest)"}
+      cv_plus_folds: {type: integer, minimum: 2, default: 10, description: "CV+: the folds of the training drops whose out-of-fold residuals calibrate (at most the training drops of the smallest fit)"}
+      seed: {type: integer, minimum: 0, default: 20261222, description: "seed of the calibration split, of the CV+ folds and of the bootstrap of the models' table"}
   report:
     type: object
     additionalProperties: false

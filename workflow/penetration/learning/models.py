@@ -19,6 +19,10 @@ The paper's modelling stage, section by section:
 * Supplementary b), Fig. 8: test R2 of both models against the window T_MAX, each window
   fitted by the same code (:func:`fit_window`, then :func:`collect_sweep`).
 
+The models beside the paper's two (vocabulary.FURTHER_MODELS: gradient boosting, a Gaussian
+process, k-nearest neighbours) get their pipelines and grids here too (:func:`make_pipeline`,
+:func:`hyperparameter_grids`); learning/prediction_intervals.py tunes them with :func:`tune`.
+
 SI units: the label, every prediction and error in metres, windows in seconds.
 
 Deliberate differences from the paper, each with its reason:
@@ -49,22 +53,28 @@ from __future__ import annotations
 
 import json
 import logging
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from sklearn.base import clone
-from sklearn.ensemble import RandomForestRegressor
+from sklearn.base import BaseEstimator, RegressorMixin, clone
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.ensemble import HistGradientBoostingRegressor, RandomForestRegressor
+from sklearn.gaussian_process import GaussianProcessRegressor
+from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 from sklearn.linear_model import Ridge
 from sklearn.metrics import mean_absolute_error, r2_score, root_mean_squared_error
 from sklearn.model_selection import (GridSearchCV, GroupKFold, GroupShuffleSplit, KFold, ParameterGrid,
                                      train_test_split)
+from sklearn.neighbors import KNeighborsRegressor
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 
-from penetration.vocabulary import (FEATURE_COLUMNS, LABEL_COLUMN, MODEL_KEYS, RELATIVE_ERROR_BAND, as_bool)
+from penetration.vocabulary import (ALL_MODEL_KEYS, FEATURE_COLUMNS, LABEL_COLUMN, MODEL_KEYS, RELATIVE_ERROR_BAND,
+                                    as_bool)
 from penetration.runtime import atomic_path, read_json, write_json
 
 LOG = logging.getLogger("penetration.learning.models")
@@ -182,22 +192,95 @@ def make_pipeline(model_name: str, random_state: int) -> Pipeline:
         # per-tree Python overhead dominates and threads would only contend for the GIL;
         # the cores go to GridSearchCV's candidate x fold processes instead.
         regressor = RandomForestRegressor(random_state=random_state, n_jobs=1)
+    elif model_name == "hist_gradient_boosting":
+        # No early stopping: with ~64 drops per fold a validation split would starve the fit.
+        regressor = HistGradientBoostingRegressor(random_state=random_state, early_stopping=False)
+    elif model_name == "gaussian_process":
+        regressor = RBFGaussianProcess(random_state=random_state)
+    elif model_name == "k_nearest_neighbours":
+        regressor = KNeighborsRegressor()
     else:
-        raise ValueError(f"unknown model {model_name!r}; expected one of {MODEL_KEYS}")
+        raise ValueError(f"unknown model {model_name!r}; expected one of {ALL_MODEL_KEYS}")
     return Pipeline([("scaler", StandardScaler()), ("model", regressor)])
 
 
+GAUSSIAN_PROCESS_LENGTH_SCALES = ("shared", "per_feature")
+
+
+def gaussian_process_kernel(length_scales: str, n_features: int):
+    """amplitude * RBF + white noise, on standardised features: one length scale for all
+    features ("shared") or one each ("per_feature", automatic relevance determination). The
+    hyperparameters are fitted by maximum marginal likelihood within the bounds."""
+    if length_scales not in GAUSSIAN_PROCESS_LENGTH_SCALES:
+        raise ValueError(f"unknown Gaussian-process length scales {length_scales!r}; "
+                         f"expected one of {GAUSSIAN_PROCESS_LENGTH_SCALES}")
+    scale = 1.0 if length_scales == "shared" else np.ones(n_features)
+    return (ConstantKernel(1.0, (1e-3, 1e3)) * RBF(scale, (1e-2, 1e3))
+            + WhiteKernel(1e-2, (1e-6, 1e1)))
+
+
+class RBFGaussianProcess(RegressorMixin, BaseEstimator):
+    """A Gaussian process on :func:`gaussian_process_kernel`, its length scales named by a string
+    so that a grid search can choose them: sklearn's kernels compare equal whenever their
+    parameters do elementwise, so a shared length scale of 1 would equal a per-feature one of
+    ones as a grid value. normalize_y: the labels are ~10 mm; two optimiser restarts."""
+
+    def __init__(self, length_scales: str = "shared", n_restarts_optimizer: int = 2, random_state: int | None = None):
+        self.length_scales = length_scales
+        self.n_restarts_optimizer = n_restarts_optimizer
+        self.random_state = random_state
+
+    def fit(self, X, y):
+        X = np.asarray(X, dtype=float)
+        kernel = gaussian_process_kernel(self.length_scales, X.shape[1])
+        self.regressor_ = GaussianProcessRegressor(kernel, normalize_y=True, n_restarts_optimizer=self.n_restarts_optimizer,
+                                                   random_state=self.random_state)
+        with warnings.catch_warnings():
+            # A hyperparameter at its bound is the fit's answer, not its failure: a per-feature
+            # length scale at the upper bound switches that feature off, the noise at the lower
+            # bound is a label the features nearly determine.
+            warnings.filterwarnings("ignore", message="The optimal value found for dimension",
+                                    category=ConvergenceWarning)
+            self.regressor_.fit(X, y)
+        self.n_features_in_ = X.shape[1]
+        return self
+
+    def predict(self, X, return_std: bool = False):
+        """The posterior mean, and with return_std its sd (the fitted white noise included)."""
+        return self.regressor_.predict(np.asarray(X, dtype=float), return_std=return_std)
+
+
+def _none_or_int(value):
+    return None if value is None else int(value)
+
+
 def hyperparameter_grids(models_config: Mapping) -> dict[str, dict[str, list]]:
-    """The grids of the config's ``models`` section, keyed by model name (YAML null -> None)."""
+    """The grids of the config's ``models`` section, keyed by model name (YAML null -> None):
+    the paper's two always, each further model whose grid the section has."""
     forest = models_config["random_forest"]
-    return {
+    grids = {
         "ridge": {"alpha": [float(a) for a in models_config["ridge_alpha"]]},
         "random_forest": {
             "n_estimators": [int(n) for n in forest["n_estimators"]],
-            "max_depth": [None if d is None else int(d) for d in forest["max_depth"]],
+            "max_depth": [_none_or_int(d) for d in forest["max_depth"]],
             "min_samples_leaf": [int(m) for m in forest["min_samples_leaf"]],
         },
     }
+    if "hist_gradient_boosting" in models_config:
+        boosting = models_config["hist_gradient_boosting"]
+        grids["hist_gradient_boosting"] = {
+            "learning_rate": [float(r) for r in boosting["learning_rate"]],
+            "max_iter": [int(n) for n in boosting["max_iter"]],
+            "max_leaf_nodes": [_none_or_int(n) for n in boosting["max_leaf_nodes"]],
+            "min_samples_leaf": [int(m) for m in boosting["min_samples_leaf"]],
+        }
+    if "gaussian_process" in models_config:
+        grids["gaussian_process"] = {"length_scales": [str(c) for c in models_config["gaussian_process"]["length_scales"]]}
+    if "k_nearest_neighbours" in models_config:
+        neighbours = models_config["k_nearest_neighbours"]
+        grids["k_nearest_neighbours"] = {"n_neighbors": [int(k) for k in neighbours["n_neighbors"]],
+                                         "weights": [str(w) for w in neighbours["weights"]]}
+    return grids
 
 
 def _tree_count_key(n_trees: int) -> str:
@@ -448,7 +531,7 @@ def fit_window(
         predicted_test = tuned_model.pipeline.predict(test[feature_columns])
         residual_test = normalised_residual(predicted_test, y_test)
         model_metrics[name] = {
-            "best_params": _json_ready(tuned_model.best_params),
+            "best_params": json_ready(tuned_model.best_params),
             "cv_r2_mean": tuned_model.cv_r2_mean,
             "cv_r2_std": tuned_model.cv_r2_std,
             "train_r2": float(r2_score(y_train, predicted_train)),
@@ -513,12 +596,12 @@ def _subset_study(train, test, y_train, y_test, feature_columns, grids, tuned, m
                     "cv_r2_mean": fitted.cv_r2_mean,
                     **error_scores(y_test, fitted.pipeline.predict(test[columns])),
                     "cv_r2_std": fitted.cv_r2_std,
-                    "hyperparameters": json.dumps(_json_ready(fitted.best_params), sort_keys=True),
+                    "hyperparameters": json.dumps(json_ready(fitted.best_params), sort_keys=True),
                 })
     return pd.DataFrame(rows, columns=SUBSET_COLUMNS)
 
 
-def _json_ready(params: Mapping) -> dict:
+def json_ready(params: Mapping) -> dict:
     """Hyperparameters as JSON-native values (numpy scalars -> int/float, None stays null)."""
     return {k: (v.item() if isinstance(v, np.generic) else v) for k, v in params.items()}
 
