@@ -208,7 +208,7 @@ def test_every_model_of_the_vocabulary_has_a_pipeline_and_a_default_grid():
     config["models"].update(ridge_alpha=[1.0], random_forest={"n_estimators": [10], "max_depth": [2],
                                                              "min_samples_leaf": [1]})
     grids = models.hyperparameter_grids(config["models"])
-    assert set(grids) == set(ALL_MODEL_KEYS)
+    assert set(grids) == set(ALL_MODEL_KEYS) == set(models.REGRESSORS)
     table = linear_table(30)
     for name in FURTHER_MODEL_KEYS:
         params = {key: values[0] for key, values in grids[name].items()}

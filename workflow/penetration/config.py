@@ -18,6 +18,7 @@ import yaml
 from penetration.simulation.steps import ConfigError, drop_stage, step_counts, steps_of  # noqa: F401  (re-exported)
 from penetration.simulation.beds import bed_count
 from penetration.simulation.identity import ABSENT_MEANS
+from penetration.learning import interval_sizes
 from penetration.simulation.visual import every_steps
 from penetration.vocabulary import FEATURE_COLUMNS
 
@@ -203,27 +204,6 @@ def _check_insertion(bed: dict) -> None:
              f"at most {most} grains of this size (random insertion covers {INSERTION_COVERAGE_LIMIT:.1%})")
 
 
-def calibration_drops(calibration_fraction: float, n_train: int) -> int:
-    """The training drops the split conformal interval holds out to calibrate."""
-    return int(round(calibration_fraction * n_train))
-
-
-def interval_shortfall(confidence_levels, calibration_fraction: float, cv_plus_folds: int, n_train: int) -> str | None:
-    """Why n_train training drops are too few for the prediction intervals of these settings
-    (config prediction_intervals; None if enough): the split conformal's calibration share
-    and the CV+ folds. The conformal quantile at level c is the ceil((m + 1) c)-th of m
-    residuals, which exists for m >= c / (1 - c): 9 calibration drops at 90 %."""
-    n_calibration = calibration_drops(calibration_fraction, n_train)
-    needed = max(1, *(math.ceil(c / (1.0 - c) - 1e-9) for c in confidence_levels))
-    if not needed <= n_calibration < n_train - 1:
-        return (f"config key 'prediction_intervals.calibration_fraction': {calibration_fraction} leaves "
-                f"{n_calibration} of {n_train} training drops to calibrate; the "
-                f"{max(confidence_levels):.0%} level needs {needed}, and at least 2 must remain to fit")
-    if cv_plus_folds > n_train:
-        return f"config key 'prediction_intervals.cv_plus_folds': {cv_plus_folds} folds of {n_train} training drops"
-    return None
-
-
 def check_consistency(config: dict) -> None:
     """Rules that involve several keys. Raises ConfigError naming the keys."""
     non_finite = _non_finite_keys(config)
@@ -325,7 +305,7 @@ def check_consistency(config: dict) -> None:
     # resampled sets, smaller, are left out where too small, and the report says so).
     intervals = config.get("prediction_intervals", {})
     if intervals and n_beds == 1:
-        shortfall = interval_shortfall(intervals["confidence_levels"], intervals["calibration_fraction"],
+        shortfall = interval_sizes.shortfall(intervals["confidence_levels"], intervals["calibration_fraction"],
                                        intervals["cv_plus_folds"], n_drops - n_test)
         _require(shortfall is None, f"{shortfall} (the paper's split, campaign.size {camp['size']})")
     if 1 < n_beds < n_drops:  # beds shared by several drops: the models split by bed

@@ -73,8 +73,8 @@ from sklearn.neighbors import KNeighborsRegressor
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 
-from penetration.vocabulary import (ALL_MODEL_KEYS, FEATURE_COLUMNS, LABEL_COLUMN, MODEL_KEYS, RELATIVE_ERROR_BAND,
-                                    as_bool)
+from penetration.vocabulary import (ALL_MODEL_KEYS, FEATURE_COLUMNS, FURTHER_MODEL_KEYS, LABEL_COLUMN, MODEL_KEYS,
+                                    RELATIVE_ERROR_BAND, as_bool)
 from penetration.runtime import atomic_path, read_json, write_json
 
 LOG = logging.getLogger("penetration.learning.models")
@@ -185,23 +185,9 @@ def cv_splitter(models_config: Mapping, groups: Sequence[int] | None):
 
 def make_pipeline(model_name: str, random_state: int) -> Pipeline:
     """StandardScaler followed by the regressor, so scaling is always fitted on training rows."""
-    if model_name == "ridge":
-        regressor = Ridge()
-    elif model_name == "random_forest":
-        # One core per forest: trees of ~80 drops take well under a millisecond each, so
-        # per-tree Python overhead dominates and threads would only contend for the GIL;
-        # the cores go to GridSearchCV's candidate x fold processes instead.
-        regressor = RandomForestRegressor(random_state=random_state, n_jobs=1)
-    elif model_name == "hist_gradient_boosting":
-        # No early stopping: with ~64 drops per fold a validation split would starve the fit.
-        regressor = HistGradientBoostingRegressor(random_state=random_state, early_stopping=False)
-    elif model_name == "gaussian_process":
-        regressor = RBFGaussianProcess(random_state=random_state)
-    elif model_name == "k_nearest_neighbours":
-        regressor = KNeighborsRegressor()
-    else:
+    if model_name not in REGRESSORS:
         raise ValueError(f"unknown model {model_name!r}; expected one of {ALL_MODEL_KEYS}")
-    return Pipeline([("scaler", StandardScaler()), ("model", regressor)])
+    return Pipeline([("scaler", StandardScaler()), ("model", REGRESSORS[model_name](random_state))])
 
 
 GAUSSIAN_PROCESS_LENGTH_SCALES = ("shared", "per_feature")
@@ -250,6 +236,22 @@ class RBFGaussianProcess(RegressorMixin, BaseEstimator):
         return self.regressor_.predict(np.asarray(X, dtype=float), return_std=return_std)
 
 
+# The regressor of every model of the vocabulary, from the random state. A model added there
+# gets its regressor here and its grid under the config's models.<key> (and the schema).
+REGRESSORS = {
+    "ridge": lambda random_state: Ridge(),
+    # One core per forest: trees of ~80 drops take well under a millisecond each, so per-tree
+    # Python overhead dominates and threads would only contend for the GIL; the cores go to
+    # GridSearchCV's candidate x fold processes instead.
+    "random_forest": lambda random_state: RandomForestRegressor(random_state=random_state, n_jobs=1),
+    # No early stopping: with ~64 drops per fold a validation split would starve the fit.
+    "hist_gradient_boosting": lambda random_state: HistGradientBoostingRegressor(random_state=random_state,
+                                                                                 early_stopping=False),
+    "gaussian_process": lambda random_state: RBFGaussianProcess(random_state=random_state),
+    "k_nearest_neighbours": lambda random_state: KNeighborsRegressor(),
+}
+
+
 def _none_or_int(value):
     return None if value is None else int(value)
 
@@ -266,20 +268,10 @@ def hyperparameter_grids(models_config: Mapping) -> dict[str, dict[str, list]]:
             "min_samples_leaf": [int(m) for m in forest["min_samples_leaf"]],
         },
     }
-    if "hist_gradient_boosting" in models_config:
-        boosting = models_config["hist_gradient_boosting"]
-        grids["hist_gradient_boosting"] = {
-            "learning_rate": [float(r) for r in boosting["learning_rate"]],
-            "max_iter": [int(n) for n in boosting["max_iter"]],
-            "max_leaf_nodes": [_none_or_int(n) for n in boosting["max_leaf_nodes"]],
-            "min_samples_leaf": [int(m) for m in boosting["min_samples_leaf"]],
-        }
-    if "gaussian_process" in models_config:
-        grids["gaussian_process"] = {"length_scales": [str(c) for c in models_config["gaussian_process"]["length_scales"]]}
-    if "k_nearest_neighbours" in models_config:
-        neighbours = models_config["k_nearest_neighbours"]
-        grids["k_nearest_neighbours"] = {"n_neighbors": [int(k) for k in neighbours["n_neighbors"]],
-                                         "weights": [str(w) for w in neighbours["weights"]]}
+    # The further models' grids as the config gives them (the schema checks their types).
+    for key in FURTHER_MODEL_KEYS:
+        if key in models_config:
+            grids[key] = {name: list(values) for name, values in models_config[key].items()}
     return grids
 
 

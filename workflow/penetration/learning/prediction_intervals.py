@@ -52,8 +52,7 @@ from sklearn.base import clone
 from sklearn.model_selection import KFold
 from sklearn.pipeline import Pipeline
 
-from penetration.config import calibration_drops, interval_shortfall
-from penetration.learning import evaluation, models
+from penetration.learning import evaluation, interval_sizes, models
 from penetration.learning import noise_floor as chaos
 from penetration.runtime import atomic_path
 from penetration.vocabulary import (ALL_MODEL_KEYS, DENSITY_COLUMN, FEATURE_COLUMNS, FURTHER_MODEL_KEYS,
@@ -92,11 +91,11 @@ class IntervalSettings:
     bootstrap_confidence: float
 
     def calibration_drops(self, n_train: int) -> int:
-        return calibration_drops(self.calibration_fraction, n_train)
+        return interval_sizes.calibration_drops(self.calibration_fraction, n_train)
 
     def shortfall(self, n_train: int) -> str | None:
         """Why n_train training drops are too few for these interval makers (None if enough)."""
-        return interval_shortfall(self.confidence_levels, self.calibration_fraction, self.cv_plus_folds, n_train)
+        return interval_sizes.shortfall(self.confidence_levels, self.calibration_fraction, self.cv_plus_folds, n_train)
 
     @classmethod
     def from_config(cls, config: Mapping) -> "IntervalSettings":
