@@ -89,10 +89,11 @@ models:
 figures:
   dpi: 100
 
-# Prediction intervals from 6 training drops (4 in a K-fold): 1 or 2 calibrate the split conformal,
-# too few for 90 % (which needs 9), and 3 CV+ folds.
+# Prediction intervals from 6 training drops (4 in a K-fold): half of them calibrate the split
+# conformal, enough for 60 % (90 % needs 9), and 3 CV+ folds.
 prediction_intervals:
-  confidence_levels: [0.5, 0.25]
+  confidence_levels: [0.6, 0.5]
+  calibration_fraction: 0.5
   cv_plus_folds: 3
 
 # The report's force network from two drops (the lightest and the heaviest), each run again with

@@ -81,6 +81,7 @@ def test_default_and_reduced_configs_are_valid():
     ("bed.insert_height_m", 0.002, "bed.insert_height_m"),  # below 1.01 r_max + one diameter
     ("drop.snapshot_time_s", 0.06, "drop.snapshot_time_s"),  # after the first block of 50 ms
     ("prediction_intervals.confidence_levels", [0.9, 1.0], "prediction_intervals.confidence_levels.1"),
+    ("prediction_intervals.confidence_levels", [0.9, 0.4], "prediction_intervals.confidence_levels.1"),  # CV+ ends cross
     ("prediction_intervals.calibration_fraction", 0.1, "prediction_intervals.calibration_fraction"),  # 8 < 9 at 90 %
     ("prediction_intervals.cv_plus_folds", 81, "prediction_intervals.cv_plus_folds"),  # 80 training drops
     ("models.gaussian_process.length_scales", ["anisotropic"], "models.gaussian_process.length_scales.0"),

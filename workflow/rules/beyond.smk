@@ -55,7 +55,9 @@ INDEPENDENT_INPUT = (
 
 
 # Settings every study shares (all from the config, so a change reruns what it touches).
-BEYOND_SETTINGS = config_sections("features", "simulation", "drop", "models", "beyond", omit=PAPER_MODELS_OMIT)
+BEYOND_SETTINGS = config_sections(
+    "features", "simulation", "drop", "models", "beyond", omit=PAPER_MODELS_OMIT
+)
 
 
 rule kd_profiles:

@@ -37,7 +37,9 @@ rule prediction_intervals:
         mem_mb=4000,
         cpus_per_task=config["models"]["n_jobs"],
     params:
-        settings=config_sections("features", "models", "beyond", "prediction_intervals", omit=["models.n_jobs"]),
+        settings=config_sections(
+            "features", "models", "beyond", "prediction_intervals", omit=["models.n_jobs"]
+        ),
     script:
         "../scripts/prediction_intervals.py"
 

@@ -52,7 +52,15 @@ rule study_dataset:
 STUDY_RESOURCES = dict(runtime=30, mem_mb=4000, cpus_per_task=1)
 STUDY_LOGS = f"{STUDY_DIR}/logs"
 STUDY_SETTINGS = identity.config_sections(
-    STUDY.config, "bed", "drop", "features", "simulation", "models", "beyond", "figures", omit=PAPER_MODELS_OMIT
+    STUDY.config,
+    "bed",
+    "drop",
+    "features",
+    "simulation",
+    "models",
+    "beyond",
+    "figures",
+    omit=PAPER_MODELS_OMIT,
 )
 
 

@@ -253,7 +253,7 @@ properties:
     default: {}
     description: "an interval for every prediction of every model (split conformal and CV+ through MAPIE, the quantile forest's and the Gaussian process's own), its coverage on the test drops, under the repeated K-fold of beyond.uncertainty, on the independent beds and in the extrapolation of beyond.extrapolation (rule prediction_intervals)"
     properties:
-      confidence_levels: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, default: [0.9, 0.68], description: "nominal coverages of the intervals; the first is the report's headline"}
+      confidence_levels: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0.5, exclusiveMaximum: 1}, default: [0.9, 0.68], description: "nominal coverages of the intervals, the highest the report's headline; at least 0.5, where the ends of a CV+ (jackknife+) interval cannot cross"}
       calibration_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.25, description: "split conformal: the share of the training drops held out to calibrate (the model is fitted on the rest)"}
       cv_plus_folds: {type: integer, minimum: 2, default: 10, description: "CV+: the folds of the training drops whose out-of-fold residuals calibrate (at most the training drops of the smallest fit)"}
       seed: {type: integer, minimum: 0, default: 20261222, description: "seed of the calibration split, of the CV+ folds and of the bootstrap of the models' table"}
