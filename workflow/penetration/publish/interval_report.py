@@ -107,6 +107,14 @@ def interval_numbers(coverage: pd.DataFrame, table: pd.DataFrame, summary: Mappi
     test_row = _row(coverage, "test", HEADLINE_MODEL, HEADLINE_METHOD, high)
     above_row = _row(coverage, "extrapolation_within", HEADLINE_MODEL, HEADLINE_METHOD, high)
     m.flag("IntervalWidensAbove", above_row is not None and above_row["mean_width_m"] > test_row["mean_width_m"])
+    # The Gaussian process's posterior is the interval that can widen away from its data.
+    gp_test = _row(coverage, "test", "gaussian_process", "native", high)
+    gp_above = _row(coverage, "extrapolation_within", "gaussian_process", "native", high)
+    m.add("IntervalGPWidthTest", fmt_mm(None if gp_test is None else gp_test["mean_width_m"]))
+    m.add("IntervalGPWidthAbove", fmt_mm(None if gp_above is None else gp_above["mean_width_m"]))
+    m.add("IntervalGPCoverageAbove", fmt_percent(None if gp_above is None else gp_above["coverage"]))
+    m.flag("IntervalGPWidensAbove", gp_above is not None and gp_test is not None
+           and gp_above["mean_width_m"] > 1.5 * gp_test["mean_width_m"])
     return m
 
 
@@ -145,7 +153,7 @@ def coverage_table(coverage: pd.DataFrame, summary: Mapping) -> str:
 
 def models_table(table: pd.DataFrame) -> str:
     """Body of the further models' table: the paper's Table 2 columns with bootstrap intervals."""
-    lines = [r"\begin{tabular}{llcccc}", r"\toprule",
+    lines = [r"\begin{tabular}{lp{3.4cm}cccc}", r"\toprule",
              r"model & best hyperparameters & CV $R^2$ & test $R^2$ & MAE (mm) & RMSE (mm) \\", r"\midrule"]
     for row in table.set_index("model").loc[[n for n in FURTHER_MODEL_KEYS if n in set(table["model"])]
                                             ].itertuples():
