@@ -585,6 +585,8 @@ def _fake_prediction_intervals(root: Path, config: dict, paths: dict, table: pd.
                             gaussian_process={"length_scales": ["shared"]},
                             k_nearest_neighbours={"n_neighbors": [2], "weights": ["uniform"]})
     config["prediction_intervals"]["cv_plus_folds"] = 3
+    if len(table) < 20:  # the reduced tree: 3 training drops after the fake's exclusions calibrate one
+        config["prediction_intervals"].update(confidence_levels=[0.5], calibration_fraction=0.34)
     config["beyond"]["uncertainty"]["kfold_repeats"] = 1
     window = config["features"]["main_window_s"]
     metrics = json.loads((root / "models" / f"window_{round(window * 1000):03d}ms" / "metrics.json").read_text())
