@@ -44,6 +44,7 @@ CAMPAIGN_TARGETS = dict(
         else dict(metrics=MODEL_METRICS, costs=rules.campaign_costs.output.summary)
     ),
     sweep=f"{RESULTS}/models/sweep.csv",
+    data_package=rules.data_package.output.package,
     drops=expand(list(rules.drop.output), density_key=DENSITY_KEYS),
 )
 

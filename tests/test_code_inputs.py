@@ -107,8 +107,22 @@ def test_every_module_an_adapter_loads_is_listed_by_its_rule(rules, loaded_modul
         if script.name == "figure.py":
             loaded |= loaded_modules[f"drawing:{figure_table.figure(name.removeprefix('figure_')).drawing_module()}"]
         assert loaded, f"rule {name}: importing {script.name} loaded no package module"
-        missing = loaded - listed
+        # The label modules (the version) are left out on purpose: a rule printing one has it as a param.
+        labels = {code_inputs.module_path(module).resolve() for module in code_inputs.LABEL_MODULES}
+        missing = loaded - listed - labels
         assert not missing, f"rule {name} ({script.name}) does not list {sorted(map(str, missing))}"
+
+
+def test_a_label_module_is_no_code_input_and_every_rule_printing_it_has_it_as_a_param():
+    """A new version reruns no computation (release.py is in no closure), but it does rerun what
+    prints it: those rules name the version as a parameter."""
+    release = code_inputs.module_path("penetration.release").resolve()
+    for script in SCRIPTS.glob("*.py"):
+        assert release not in {p.resolve() for p in code_inputs.closure(script)}, script.name
+    rule_text = "\n".join(p.read_text() for p in (REPO / "workflow" / "rules").glob("*.smk"))
+    for rule in ("data_package", "study_data_package", "tex_release"):
+        body = rule_text.split(f"rule {rule}:")[1].split("\nrule ")[0]
+        assert "version=VERSION" in body, f"rule {rule} does not take the version as a parameter"
 
 
 def test_every_adapter_is_used_by_a_rule_and_exposes_main(rules):

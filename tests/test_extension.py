@@ -28,7 +28,8 @@ TOY_FEATURE = vocabulary.Feature(
     definition=lambda w: f"intruder height (centre) at $t={w.ms(0.5)}$~ms",
     interpretation="how far it has sunk half-way through the window",
     unit="mm", scale=vocabulary.MM_PER_M,
-    compute=lambda d: d.value("y_m", 0.5 * d.end_s))
+    compute=lambda d: d.value("y_m", 0.5 * d.end_s),
+    si_unit="m", meaning="height of the intruder's centre at t = window_s / 2")
 
 
 @pytest.fixture

@@ -4,7 +4,8 @@ Snakemake reruns a rule when its script changes, but not when a module the scrip
 changes. Each rule therefore lists the import closure of its script inside this package as
 inputs; computed here rather than kept by hand, so that the list cannot drift from the code.
 Every import statement counts, also one inside a function, and importing penetration.a.b also
-runs penetration/__init__.py and penetration/a/__init__.py, which are listed too.
+runs penetration/__init__.py and penetration/a/__init__.py, which are listed too. The label
+modules (LABEL_MODULES: the version) are left out.
 """
 from __future__ import annotations
 
@@ -14,6 +15,9 @@ from pathlib import Path
 
 PACKAGE = "penetration"
 PACKAGE_DIR = Path(__file__).resolve().parent
+# Modules that only label outputs and change no result (the version): no rule's code input, so a
+# new version reruns nothing; a rule that prints one takes it as a parameter instead.
+LABEL_MODULES = frozenset({"penetration.release"})
 
 
 def module_path(module: str) -> Path | None:
@@ -66,7 +70,7 @@ def direct_imports(path: Path) -> frozenset[str]:
             found.add(base)
             # `from penetration.learning import models` imports the module models.
             found.update(f"{base}.{alias.name}" for alias in node.names)
-    return frozenset(name for name in found if module_path(name) is not None)
+    return frozenset(name for name in found if module_path(name) is not None and name not in LABEL_MODULES)
 
 
 def closure(path: Path) -> list[Path]:

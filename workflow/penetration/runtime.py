@@ -22,6 +22,8 @@ import tempfile
 from pathlib import Path
 from typing import Iterator
 
+from penetration.release import VERSION
+
 
 class MalformedFileError(ValueError):
     """An artifact that is missing, empty, truncated or not in the expected layout; the message
@@ -148,10 +150,11 @@ def write_record(folder: str | os.PathLike, names: list[str], facts: dict, writt
     """Write the integrity record of the files `names` in `folder` (after them: last).
 
     facts: what consumers check besides the bytes (e.g. trajectory_rows); written_by: the job
-    or tool that wrote the record ("drop job", "records tool, from the files on disk").
+    or tool that wrote the record ("drop job", "records tool, from the files on disk"), and
+    the workflow's version that wrote it (records from before 1.0.0 have none).
     """
     folder = Path(folder)
-    record = {"record_format": RECORD_FORMAT, "written_by": written_by,
+    record = {"record_format": RECORD_FORMAT, "written_by": written_by, "workflow_version": VERSION,
               "files": {name: file_entry(folder / name) for name in sorted(names)}, **facts}
     write_json(folder / RECORD_NAME, record)
     return record

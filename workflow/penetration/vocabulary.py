@@ -31,18 +31,20 @@ PERCENT = 1e2
 
 @dataclass(frozen=True)
 class Column:
-    """One column of an artifact table: name (SI unit in the name), unit, meaning."""
+    """One column of an artifact table: name (SI unit in the name), unit, meaning, and its type
+    as a Table Schema names it (number, integer, boolean or string; the data package)."""
 
     name: str
     unit: str
     meaning: str
+    type: str = "number"
 
 
 DENSITY_COLUMN = "density_kg_m3"
 LABEL_COLUMN = "penetration_depth_m"
 
 TRAJECTORY_COLUMNS = (
-    Column("step", "1", "LIGGGHTS time step of the row"),
+    Column("step", "1", "LIGGGHTS time step of the row", "integer"),
     Column("time_s", "s", "time since the release of the intruder"),
     Column("x_m", "m", "horizontal position of the intruder's centre"),
     Column("y_m", "m", "height of the intruder's centre above the bottom wall"),
@@ -52,38 +54,60 @@ TRAJECTORY_COLUMNS = (
 )
 
 DROP_COLUMNS = (
-    Column("drop_id", "1", "index of the drop in the campaign table"),
-    Column("density_key", "", "density with three decimals, the drop's folder name"),
+    Column("drop_id", "1", "index of the drop in the campaign table", "integer"),
+    Column("density_key", "", "density with three decimals, the drop's folder name", "string"),
     Column(DENSITY_COLUMN, "kg/m^3", "intruder density (never shown to the models)"),
-    Column("bed_id", "1", "bed the drop fell on (0: the shared bed)"),
+    Column("bed_id", "1", "bed the drop fell on (0: the shared bed)", "integer"),
     Column("bed_y_sup_m", "m", "surface height y_sup of that bed"),
     Column(LABEL_COLUMN, "m", "maximum penetration d_pen = y_sup - min y (the label)"),
     Column("time_of_max_penetration_s", "s", "time of the deepest point"),
-    Column("stop_reason", "", "why the drop ended: slowed, or capped at the time limit"),
-    Column("blocks_run", "1", "blocks of the stop rule the drop ran"),
+    Column("stop_reason", "", "why the drop ended: slowed, or capped at the time limit", "string"),
+    Column("blocks_run", "1", "blocks of the stop rule the drop ran", "integer"),
     Column("last_block_mean_speed_m_s", "m/s", "mean intruder speed in the last block"),
     Column("contact_time_geometric_s", "s", "first contact on the free-fall path, from the bed"),
     Column("contact_time_kinematic_s", "s", "first departure of y from free fall"),
     Column("wall_time_s", "s", "wall time of the drop's LIGGGHTS run"),
-    Column("included", "", "whether the drop enters the models"),
+    Column("included", "", "whether the drop enters the models", "boolean"),
 )
 
 # A study's drops table (studies/<name>.yaml): the campaign's columns, then these, then one
 # column level_<label> per factor (the factor's value for the drop, SI units).
 STUDY_DROP_COLUMNS = (
-    Column("study_key", "", "the drop's key in its study, its factor levels (e.g. gap_0.01__rho_27.125)"),
+    Column("study_key", "", "the drop's key in its study, its factor levels (e.g. gap_0.01__rho_27.125)", "string"),
     Column("release_x_offset_m", "m", "shift of the release point from the box centre (replicates)"),
     Column("release_gap_m", "m", "clearance of the intruder's lowest point above y_sup at release"),
     Column("impact_speed_m_s", "m/s", "free-fall speed at the geometric contact time, g t_c"),
     Column("window_shift_s", "s", "start of the reference-gap windows: when the intruder falls past the reference gap"),
     Column("floor_clearance_m", "m", "height of the intruder's lowest point above the bottom wall at its deepest"),
-    Column("drop_folder", "", "the drop's folder under results_dir (the campaign's, or the shared store)"),
-    Column("bed_folder", "", "the folder of its bed under results_dir"),
-    Column("in_campaign", "", "whether the drop is one of the campaign's own drops"),
-    Column("twin_key", "", "the study key of this drop's twin (studies with twins; empty otherwise)"),
-    Column("twin_only", "", "whether the drop is in the study only as the twin of another"),
+    Column("drop_folder", "", "the drop's folder under results_dir (the campaign's, or the shared store)", "string"),
+    Column("bed_folder", "", "the folder of its bed under results_dir", "string"),
+    Column("in_campaign", "", "whether the drop is one of the campaign's own drops", "boolean"),
+    Column("twin_key", "", "the study key of this drop's twin (studies with twins; empty otherwise)", "string"),
+    Column("twin_only", "", "whether the drop is in the study only as the twin of another", "boolean"),
 )
 LEVEL_PREFIX = "level_"
+
+
+def level_column(label: str, key: str, values: Sequence) -> Column:
+    """The drops table's column of one study factor (label, config key or density_kg_m3, levels)."""
+    numeric = all(isinstance(value, (int, float)) and not isinstance(value, bool) for value in values)
+    kind = "number" if numeric else "boolean" if all(isinstance(value, bool) for value in values) else "string"
+    return Column(f"{LEVEL_PREFIX}{label}", unit_of_name(key) if numeric else "",
+                  f"the drop's level of the study factor {label} ({key})", kind)
+
+
+# The unit of a config key or column by the SI suffix of its name (longest suffix first);
+# a name with none of them is dimensionless or a label.
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_m_s2", "m/s^2"), ("_m_s", "m/s"), ("_rad_s", "rad/s"),
+                 ("_Pa", "Pa"), ("_J", "J"), ("_s", "s"), ("_m", "m"))
+
+
+def unit_of_name(name: str) -> str:
+    return next((unit for suffix, unit in UNIT_SUFFIXES if name.endswith(suffix)), "")
+
+
+# features.csv: one row per drop and window, these columns first, then one per feature.
+WINDOW_COLUMN = Column("window_s", "s", "end T of the early window [0, T] the row's features are taken over")
 # Where a study's feature windows start (features.csv column window_origin). At the paper's gap
 # both are the same windows; a higher drop reaches the bed later, so the windows from release
 # would see only free fall.
@@ -91,6 +115,8 @@ WINDOW_ORIGINS = {
     "release": "t = 0 at the release, as in the paper",
     "reference_gap": "t = 0 when the intruder's lowest point falls past the reference gap (the paper's) above y_sup",
 }
+WINDOW_ORIGIN_COLUMN = Column("window_origin", "", "where a study's windows start: " + "; ".join(
+    f"{key}: {meaning}" for key, meaning in WINDOW_ORIGINS.items()), "string")
 
 # ----------------------------------------------------------------------------------- features
 
@@ -160,7 +186,8 @@ class Feature:
     (\\Feat<macro>, and the suffix of every per-feature macro); symbol(w) and definition(w):
     plain TeX math (no $) and TeX text for the window w (WindowText); interpretation: the
     paper's Table 1 "physical interpretation"; unit, scale: display unit and display = SI *
-    scale; compute(w): the value from one drop's window (WindowData).
+    scale; compute(w): the value from one drop's window (WindowData); si_unit and meaning: the
+    features.csv column's unit and plain-text meaning, for any window (the data package).
     """
 
     column: str
@@ -171,7 +198,13 @@ class Feature:
     unit: str
     scale: float
     compute: Callable[[WindowData], float]
+    si_unit: str
+    meaning: str
     paper: bool = False             # one of the paper's six (Table 1)
+
+    @property
+    def as_column(self) -> Column:
+        return Column(self.column, self.si_unit, self.meaning)
 
 
 # The paper's Table 1, in its order. FEATURES and FEATURE_COLUMNS are lists that stay the same
@@ -182,37 +215,49 @@ FEATURES: list[Feature] = [
             definition=lambda w: f"intruder height (centre) at $t={w.t_ms}$~ms",
             interpretation="how much it has sunk by $t = T_{\\mathrm{MAX}}$ (Fig.~\\ref{fig:schematic})",
             unit="mm", scale=MM_PER_M,
-            compute=lambda d: d.value("y_m", d.end_s), paper=True),
+            compute=lambda d: d.value("y_m", d.end_s),
+            si_unit="m", meaning="height of the intruder's centre above the bottom wall at t = window_s",
+            paper=True),
     Feature("vy_m_s", "Vy",
             symbol=lambda w: f"v_{{y,{w.at}}}",
             definition=lambda w: f"vertical velocity at $t={w.t_ms}$~ms",
             interpretation="sinking speed at $t = T_{\\mathrm{MAX}}$",
             unit="m/s", scale=1.0,
-            compute=lambda d: d.value("vy_m_s", d.end_s), paper=True),
+            compute=lambda d: d.value("vy_m_s", d.end_s),
+            si_unit="m/s", meaning="vertical velocity of the intruder at t = window_s (negative: sinking)",
+            paper=True),
     Feature("vx_m_s", "Vx",
             symbol=lambda w: f"v_{{x,{w.at}}}",
             definition=lambda w: f"horizontal velocity at $t={w.t_ms}$~ms",
             interpretation="residual lateral drift",
             unit="mm/s", scale=MM_PER_M,
-            compute=lambda d: d.value("vx_m_s", d.end_s), paper=True),
+            compute=lambda d: d.value("vx_m_s", d.end_s),
+            si_unit="m/s", meaning="horizontal velocity of the intruder at t = window_s",
+            paper=True),
     Feature("dx_m", "Dx",
             symbol=lambda w: rf"\Delta x_{{{w.at}}}",
             definition=lambda w: f"$x({w.t_ms}\\,\\mathrm{{ms}})-x(0)$",
             interpretation="accumulated lateral displacement",
             unit="mm", scale=MM_PER_M,
-            compute=lambda d: d.value("x_m", d.end_s) - d.first("x_m"), paper=True),
+            compute=lambda d: d.value("x_m", d.end_s) - d.first("x_m"),
+            si_unit="m", meaning="horizontal displacement of the intruder from the release to t = window_s",
+            paper=True),
     Feature("ay_early_m_s2", "AyEarly",
             symbol=lambda w: f"a_{{y,{w.early}}}",
             definition=lambda w: f"slope of $v_y$ in ${w.interval_ms(w.early_fraction)}$~ms",
             interpretation="bed slowing down shortly after contact",
             unit="m/s$^2$", scale=1.0,
-            compute=lambda d: d.slope("vy_m_s", *d.early_s), paper=True),
+            compute=lambda d: d.slope("vy_m_s", *d.early_s),
+            si_unit="m/s^2", meaning="least-squares slope of vy over the early sub-window (by default [0.6, 0.8] window_s)",
+            paper=True),
     Feature("ay_late_m_s2", "AyLate",
             symbol=lambda w: f"a_{{y,{w.late}}}",
             definition=lambda w: f"slope of $v_y$ in ${w.interval_ms(w.late_fraction)}$~ms",
             interpretation="slowing trend at the end of the window",
             unit="m/s$^2$", scale=1.0,
-            compute=lambda d: d.slope("vy_m_s", *d.late_s), paper=True),
+            compute=lambda d: d.slope("vy_m_s", *d.late_s),
+            si_unit="m/s^2", meaning="least-squares slope of vy over the late sub-window (by default [0.8, 1.0] window_s)",
+            paper=True),
 ]
 FEATURE_COLUMNS: list[str] = [feature.column for feature in FEATURES]
 # The paper's six, fixed: its numbers (correlations, subsets) are about these whatever is added.
@@ -367,19 +412,19 @@ INTERVAL_SETS = (
 INTERVAL_SET_KEYS = tuple(drop_set.key for drop_set in INTERVAL_SETS)
 
 INTERVAL_COLUMNS = (
-    Column("set", "", "the set of drops (INTERVAL_SETS)"),
-    Column("repeat", "1", "repeat of the K-fold (0 for the other sets)"),
-    Column("drop_id", "1", "the drop's id in its dataset"),
+    Column("set", "", "the set of drops (INTERVAL_SETS)", "string"),
+    Column("repeat", "1", "repeat of the K-fold (0 for the other sets)", "integer"),
+    Column("drop_id", "1", "the drop's id in its dataset", "integer"),
     Column(DENSITY_COLUMN, "kg/m^3", "intruder density (never shown to the models)"),
-    Column("model", "", "the model's key"),
-    Column("method", "", "how the interval is made (INTERVAL_METHODS)"),
+    Column("model", "", "the model's key", "string"),
+    Column("method", "", "how the interval is made (INTERVAL_METHODS)", "string"),
     Column("confidence", "1", "nominal coverage of the interval"),
     Column("real_m", "m", "the drop's maximum penetration d_pen"),
     Column("predicted_m", "m", "the model's point prediction of d_pen"),
     Column("lower_m", "m", "lower end of the interval"),
     Column("upper_m", "m", "upper end of the interval"),
-    Column("covered", "", "whether real_m lies in [lower_m, upper_m]"),
-    Column("outside_training_range", "", "whether a feature of the drop lies outside its training drops' range"),
+    Column("covered", "", "whether real_m lies in [lower_m, upper_m]", "boolean"),
+    Column("outside_training_range", "", "whether a feature of the drop lies outside its training drops' range", "boolean"),
 )
 
 # The paper's ±10 % band of relative error (Sec. 4.1, Fig. 6).

@@ -24,6 +24,8 @@ from penetration.config import check_consistency, normalise_execution_keys
 from penetration.simulation import engines, identity
 from penetration.simulation.identity import canonical
 from penetration.config import validate as validate_config
+from penetration.publish.data_package import PACKAGE_FILE as DATA_PACKAGE_FILE
+from penetration.release import VERSION
 
 # A closed terminal sends SIGHUP, which would end Snakemake at once and leave its lock behind:
 # treat it as SIGTERM, on which Snakemake stops its jobs and removes the lock.
@@ -169,6 +171,12 @@ def script_code(name):
     it imports, found from its import statements (penetration/code_inputs.py), since Snakemake
     reruns a rule when its script changes but not when a module the script imports does."""
     return [str(path) for path in import_closure(SCRIPTS / f"{name}.py")]
+
+
+# Where and how the engine runs, not what it computes: left out of the settings a rule quotes.
+ENGINE_EXECUTION_KEYS = ["liggghts.executable", "liggghts.mpirun", "liggghts.mpi_ranks"]
+# The config sections that make the dataset (its data package's provenance hashes them).
+DATASET_SECTIONS = ["bed", "material", "simulation", "drop", "campaign", "features", "liggghts"]
 
 
 def config_sections(*names, omit=()):

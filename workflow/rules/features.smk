@@ -44,3 +44,35 @@ rule build_dataset:
         bed_dirs=BED_DIRS,
     script:
         "../scripts/build_dataset.py"
+
+
+rule data_package:
+    # The dataset as a Frictionless Data Package beside it: every table and column described from
+    # the vocabulary, with the licence, the provenance and the files' sha256 (publish/data_package.py).
+    input:
+        drops=rules.build_dataset.output.drops,
+        features=rules.build_dataset.output.features,
+        trajectories=expand(rules.parse_trajectory.output.trajectory, density_key=DENSITY_KEYS),
+        beds=[f"{RESULTS}/{folder}/bed.json" for folder in DROP_BED_DIRS],
+        stops=expand(rules.drop.output.stop, density_key=DENSITY_KEYS),
+        code=script_code("data_package"),
+    output:
+        package=f"{RESULTS}/{DATA_PACKAGE_FILE}",
+    log:
+        f"{RESULTS}/logs/data_package.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
+    params:
+        # The version is a label (release.py is no code input): as a parameter, a new one reruns this.
+        version=VERSION,
+        settings=config_sections(*DATASET_SECTIONS, omit=ENGINE_EXECUTION_KEYS),
+        bed_seeds={
+            folder: settle_settings_of_bed(
+                identity.settle_settings(config), bed_id_of_dir(folder), BED_COUNT
+            )["bed"]["seed"]
+            for folder in DROP_BED_DIRS
+        },
+    script:
+        "../scripts/data_package.py"

@@ -68,10 +68,29 @@ rule tex_inputs:
             "models",
             "figures",
             "liggghts",
-            omit=["liggghts.executable", "liggghts.mpirun", "liggghts.mpi_ranks", *PAPER_MODELS_OMIT],
+            omit=[*ENGINE_EXECUTION_KEYS, *PAPER_MODELS_OMIT],
         ),
     script:
         "../scripts/tex_inputs.py"
+
+
+rule tex_release:
+    # The version on the title page: a parameter (release.py is no code input), so a new one
+    # rebuilds this and the report, nothing else.
+    input:
+        code=script_code("tex_release"),
+    output:
+        tex=f"{REPORT_DIR}/generated/release.tex",
+    log:
+        f"{RESULTS}/logs/figures/tex_release.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
+        cpus_per_task=1,
+    params:
+        version=VERSION,
+    script:
+        "../scripts/tex_release.py"
 
 
 rule tex_costs:
@@ -153,6 +172,7 @@ rule report:
         figure_list=rules.tex_figures.output.tex,
         generated=list(rules.tex_inputs.output),
         costs=rules.tex_costs.output.tex,
+        release=rules.tex_release.output.tex,
         figures=FIGURE_PDFS,
         # "Beyond the paper" (beyond.smk, included before this file).
         beyond_generated=BEYOND_TEX,

@@ -49,6 +49,34 @@ rule study_dataset:
         "../scripts/study_dataset.py"
 
 
+rule study_data_package:
+    # The study's dataset as a Frictionless Data Package, as the campaign's (rule data_package).
+    input:
+        drops=rules.study_dataset.output.drops,
+        features=rules.study_dataset.output.features,
+        stops=study_files("stop.json"),
+        beds=[f"{RESULTS}/{folder}/bed.json" for folder in STUDY_BED_FOLDERS],
+        code=script_code("study_data_package"),
+    output:
+        package=f"{STUDY_DIR}/{DATA_PACKAGE_FILE}",
+    log:
+        f"{STUDY_DIR}/logs/study_data_package.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+        cpus_per_task=1,
+    params:
+        # The version is a label (release.py is no code input): as a parameter, a new one reruns this.
+        version=VERSION,
+        name=STUDY.name,
+        description=STUDY.spec.get("description", "").strip(),
+        factors=[{"label": f["label"], "key": f["key"], "values": f["values"]} for f in STUDY.spec["factors"]],
+        settings=identity.config_sections(STUDY.config, *DATASET_SECTIONS, omit=ENGINE_EXECUTION_KEYS),
+        bed_seeds={p.bed_folder: p.bed_settings["bed"]["seed"] for p in STUDY_PLAN},
+    script:
+        "../scripts/study_data_package.py"
+
+
 STUDY_RESOURCES = dict(runtime=30, mem_mb=4000, cpus_per_task=1)
 STUDY_LOGS = f"{STUDY_DIR}/logs"
 STUDY_SETTINGS = identity.config_sections(
@@ -382,6 +410,7 @@ rule study_report:
 # drop missing one is rerun, alone, as in rule all).
 STUDY_TARGETS = dict(
     study_report=rules.study_report.output.pdf,
+    data_package=rules.study_data_package.output.package,
     figures=list(rules.study_figures.output),
     drops=[f"{RESULTS}/{p.folder}/{name}" for p in STUDY_PLAN for name in (*DROP_FILES, RECORD_NAME)],
 )

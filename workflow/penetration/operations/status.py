@@ -23,11 +23,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from penetration.config import ConfigError, load_workflow_config
+from penetration.release import VERSION
 from penetration.runtime import MalformedFileError, read_json, record_path
 from penetration.simulation.beds import bed_count, bed_dir
 from penetration.simulation.campaign import campaign_table
 from penetration.simulation.records import DROP_FILES, bed_damage, record_state
 from penetration.study import STUDY_TREE, load_study, plan, study_path
+
+
+# What `make status` says of a drop whose integrity record names no version.
+UNVERSIONED = "before 1.0.0"
 
 
 @dataclass
@@ -44,6 +49,12 @@ class CampaignStatus:
     wall_times_s: list[float] = field(default_factory=list)
     stages: dict[str, str] = field(default_factory=dict)
     settle: str = "to do"
+    made_by: dict[str, int] = field(default_factory=dict)  # workflow version -> finished drops
+
+    def add_version(self, folder: Path) -> None:
+        """Count the workflow version that wrote the drop's integrity record."""
+        version = read_json(record_path(folder)).get("workflow_version", UNVERSIONED)
+        self.made_by[version] = self.made_by.get(version, 0) + 1
 
     def eta_s(self, jobs: int) -> float | None:
         if not self.wall_times_s:
@@ -154,6 +165,7 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None, stud
             status.damaged[key] = damage
             continue
         status.done.append(key)
+        status.add_version(results / folders[key])
         status.wall_times_s.append(record["wall_time_s"])
         if record["stop_reason"] == "capped":
             status.capped.append(key)
@@ -172,6 +184,7 @@ def collect(config: dict, stale_s: float = 120.0, now: float | None = None, stud
 
 def render(status: CampaignStatus, jobs: int) -> str:
     lines = [
+        f"workflow version {VERSION}",
         f"settle: {status.settle}",
         f"drops: {len(status.done)} done, {len(status.running)} running, {len(status.failed)} failed, "
         + (f"{len(status.interrupted)} interrupted, " if status.interrupted else "")
@@ -179,6 +192,9 @@ def render(status: CampaignStatus, jobs: int) -> str:
         + (f"{len(status.unrecorded)} unrecorded, " if status.unrecorded else "")
         + f"{len(status.todo)} to do (of {status.total}); {len(status.capped)} capped",
     ]
+    if status.made_by:
+        lines.append("finished drops by the workflow version that made them: "
+                     + ", ".join(f"{version} {n}" for version, n in sorted(status.made_by.items())))
     if status.wall_times_s:
         eta = status.eta_s(jobs)
         lines.append(f"mean wall time per drop: {statistics.mean(status.wall_times_s):.0f} s; "
