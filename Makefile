@@ -13,7 +13,7 @@ APT_PACKAGES := liggghts lammps latexmk texlive-latex-base texlive-latex-recomme
                 ffmpeg libvulkan1 mesa-vulkan-drivers
 SNAKEMAKE_FLAGS := --rerun-incomplete --printshellcmds
 
-.PHONY: all help setup apt venv demo report study adopt-drops test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file movie
+.PHONY: all help setup apt venv demo report study adopt-drops test unit integration dryrun lint rulegraph status adopt records verify bench independent-beds config-docs config-file movie dist
 
 # One line instead of Snakemake's traceback when CONFIG names no readable file.
 config-file:
@@ -104,6 +104,9 @@ verify: config-file ## Rerun VERIFY_DROPS (2) shipped drops (of the study NAME) 
 bench: config-file ## Benchmark this machine (shipped campaign, workflow overhead, post-processing, reduced run): ~8 min
 	$(PYTHON) workflow/tools/bench_campaign.py --configfile $(CONFIG) \
 	    --out results/benchmarks/bench-$$(date +%Y%m%d).txt $(BENCH_FLAGS)
+
+dist: setup config-file ## The release archive dist/penetration-workflow-<version>.tar.gz (data packages, report, configs, integrity records): same inputs, same bytes
+	$(PYTHON) workflow/tools/dist.py --configfile $(CONFIG)
 
 status: config-file ## Where the campaign (or the study NAME) stands (reads only the disk; works while `make` runs elsewhere)
 	@PYTHONPATH=workflow $(PYTHON) -m penetration.operations.status --configfile $(CONFIG) --jobs $(JOBS) \

@@ -24,6 +24,7 @@ from penetration.simulation import liggghts
 from penetration.analysis import trajectory
 from penetration.config import load_config
 from penetration.publish import figure_table
+from penetration.release import VERSION
 
 pytestmark = pytest.mark.integration
 
@@ -120,6 +121,28 @@ def test_reduced_run_produces_every_artifact(reduced_run):
     assert sorted(costs["density_key"]) == sorted(drops["density_key"])
     assert (costs["job_wall_time_s"] >= costs["liggghts_wall_time_s"]).all()
     assert "What the campaign cost" in text
+
+
+@pytest.mark.e2e
+def test_the_reduced_run_publishes_a_valid_data_package_and_names_its_version(reduced_run):
+    workdir, config = reduced_run
+    out = results(workdir, config)
+    package = json.loads((out / "datapackage.json").read_text())
+    drops = pd.read_csv(out / "dataset" / "drops.csv", dtype={"density_key": str})
+    trajectories = [r["path"] for r in package["resources"] if r["name"].startswith("trajectory-")]
+    assert trajectories == [f"trajectories/rho_{key}.csv.gz" for key in drops["density_key"]]
+    assert package["provenance"]["workflow_version"] == VERSION
+    assert package["provenance"]["bed_seeds"] == {"bed": config["bed"]["seed"]}
+    frictionless = Path(sys.executable).parent / "frictionless"
+    validated = subprocess.run([str(frictionless), "validate", str(out / "datapackage.json")],
+                               capture_output=True, text=True)
+    assert validated.returncode == 0, validated.stdout[-2000:]
+    # Beds and drops made from this release on name it in their integrity records.
+    for folder in [out / "bed", *(out / "drops" / f"rho_{key}" for key in drops["density_key"])]:
+        assert json.loads((folder / "integrity.json").read_text())["workflow_version"] == VERSION, folder
+    text = subprocess.run(["pdftotext", "-l", "1", str(out / "report" / "report.pdf"), "-"], capture_output=True,
+                          text=True, check=True).stdout
+    assert f"Version {VERSION} of the workflow" in text
 
 
 @pytest.mark.e2e

@@ -6,3 +6,5 @@ new version reruns nothing but what prints it (those rules take it as a paramete
 """
 
 VERSION = "1.0.0"
+# The day this version was released (CITATION.cff date-released; the archive's file times).
+RELEASED = "2026-12-22"
