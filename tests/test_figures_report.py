@@ -20,6 +20,7 @@ import pytest
 
 import fake_results
 from adapter_calls import run_adapter
+from penetration.release import VERSION
 from penetration.operations import costs
 from penetration.publish import assessment_report as beyond_report
 from penetration.publish import bed_report as beds_report
@@ -600,6 +601,8 @@ def _build_report(root: Path, templates: Path = REPORT_SOURCE.parent) -> Path:
     # No study trees in the toy tree: the studies' part of the report is empty.
     run_adapter("tex_studies", output={"tex": build_dir / "generated" / "studies.tex"},
                 log={"log": root / "logs" / "figures" / "tex_studies.log"}, params={"studies": [], "tree": "../studies"})
+    run_adapter("tex_release", output={"tex": build_dir / "generated" / "release.tex"},
+                log={"log": root / "logs" / "figures" / "tex_release.log"}, params={"version": VERSION})
     shutil.copy(templates / "report.tex", build_dir / "report.tex")
     log = build_dir / "latexmk.log"
     with open(log, "w") as stream:
@@ -623,6 +626,7 @@ def test_report_pdf_quotes_the_metrics(full_tree):
                           / "metrics.json").read_text())
     for scores in metrics["models"].values():
         assert f"{scores['test_r2']:.3f}" in text
+    assert f"Version {VERSION} of the workflow" in text
     assert "??" not in text, "undefined reference in the report"
     log = (full_tree["root"] / "report" / "build" / "report.log").read_text()
     assert "undefined" not in log.lower()

@@ -36,13 +36,13 @@ def sha256(path):
 @pytest.fixture(scope="module")
 def lammps_run(reduced_run, tmp_path_factory):
     """The reduced campaign on LAMMPS, from scratch, -j2, as `make CONFIG=...` runs it, up to the
-    report's numbers."""
+    report's numbers and its data package."""
     workdir = tmp_path_factory.mktemp("reduced_lammps")
     overlay = workdir / "lammps.yaml"
     overlay.write_text(json.dumps(OVERLAY))
     result = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
                              "--directory", str(workdir), "--configfile", str(REDUCED), str(overlay), "-j2",
-                             "--", "tex_inputs"],
+                             "--", "tex_inputs", "data_package"],
                             capture_output=True, text=True)
     if result.returncode != 0:
         raise AssertionError(f"reduced LAMMPS run failed:\n{result.stdout[-3000:]}\n{result.stderr[-5000:]}")
@@ -94,6 +94,10 @@ def test_everything_after_the_drops_reads_them_as_liggghts_drops_and_the_report_
     their_numbers = parse_macros((theirs / "report" / "generated" / "numbers.tex").read_text())
     assert numbers["DropEngine"] == "LAMMPS" and numbers["DropCodeVersion"].startswith("LAMMPS (")
     assert their_numbers["DropEngine"] == "LIGGGHTS"
+    # Its data package names the engine that made the drops, and the bed's seed by the folder it was settled in.
+    provenance = json.loads((ours / "datapackage.json").read_text())["provenance"]
+    assert any(version.startswith("LAMMPS (") for version in provenance["engine_versions"]), provenance
+    assert provenance["bed_seeds"] == {"bed": config["bed"]["seed"]}
     text = (ours / "report" / "generated" / "numbers.tex").read_text()
     assert "\\EngineLammpstrue" in text and "\\BedImportedtrue" in text and "\\HookeTabletrue" not in text
 

@@ -68,11 +68,12 @@ rule data_package:
         # The version is a label (release.py is no code input): as a parameter, a new one reruns this.
         version=VERSION,
         settings=config_sections(*DATASET_SECTIONS, omit=ENGINE_EXECUTION_KEYS),
+        # By the folder each bed was settled in (a LAMMPS campaign's drops read it from bed/lammps/).
         bed_seeds={
             folder: settle_settings_of_bed(
                 identity.settle_settings(config), bed_id_of_dir(folder), BED_COUNT
             )["bed"]["seed"]
-            for folder in DROP_BED_DIRS
+            for folder in BED_DIRS
         },
     script:
         "../scripts/data_package.py"
