@@ -117,8 +117,8 @@ def interval_figure(table: pd.DataFrame, coverage: pd.DataFrame, summary: Mappin
                 ax.errorbar([j + offset], [row["coverage"]],
                             yerr=[[row["coverage"] - row["coverage_low"]], [row["coverage_high"] - row["coverage"]]],
                             fmt=MARKERS[name], color=COLOURS[name], markersize=3.5, capsize=2, linewidth=0.8)
-        ax.set_xticks(range(len(sets)), [textwrap.fill(s.name, 12, break_long_words=False) for s in sets], fontsize=5.5,
-                      rotation=30, ha="right", rotation_mode="anchor")
+        # Upright and wrapped short: rotated, the wrapped names of neighbouring sets overlapped.
+        ax.set_xticks(range(len(sets)), [textwrap.fill(s.name, 9, break_long_words=False) for s in sets], fontsize=5)
         ax.set_ylim(-0.03, 1.03)
         ax.set_ylabel(f"coverage of the {level:.0%} CV+ interval (%)")
         set_axis_scale(ax.yaxis, 100.0)
