@@ -24,7 +24,7 @@ from pathlib import Path
 
 from penetration.publish.data_package import PACKAGE_FILE
 from penetration.release import RELEASED, VERSION
-from penetration.runtime import atomic_path, file_entry
+from penetration.runtime import atomic_path, entry_difference
 
 ARCHIVE_NAME = f"penetration-workflow-{VERSION}"
 README_TEMPLATE = Path("report") / "archive" / "README.md"
@@ -56,11 +56,10 @@ def package_files(package_path: Path) -> list[Path]:
     files = [package_path]
     for resource in described["resources"]:
         path = root / resource["path"]
-        if not path.is_file():
-            raise DistributionError(f"{package_path}: resource {resource['name']} ({path}) is missing")
-        entry = file_entry(path)
-        if f"sha256:{entry['sha256']}" != resource["hash"] or entry["size_bytes"] != resource["bytes"]:
-            raise DistributionError(f"{path}: differs from its data package {package_path} "
+        described_entry = {"sha256": resource["hash"].removeprefix("sha256:"), "size_bytes": resource["bytes"]}
+        difference = entry_difference(path, described_entry)
+        if difference:
+            raise DistributionError(f"{path}: differs from its data package {package_path}: {difference} "
                                     "(rerun the workflow so that the package describes the data)")
         files.append(path)
     return files
@@ -78,11 +77,11 @@ def result_files(results: Path) -> list[Path]:
     if not report.is_file():
         raise DistributionError(f"{report}: no report (make report)")
     files.append(report)
-    records = [results / "bed" / "integrity.json", *sorted((results / "drops").glob("rho_*/integrity.json"))]
-    missing = [str(path) for path in records[:1] if not path.is_file()]
-    if missing or len(records) < 2:
+    bed_record = results / "bed" / "integrity.json"
+    drop_records = sorted((results / "drops").glob("rho_*/integrity.json"))
+    if not bed_record.is_file() or not drop_records:
         raise DistributionError(f"{results}: the bed's or the drops' integrity records are missing (make records)")
-    return files + records
+    return [*files, bed_record, *drop_records]
 
 
 def readme(repo: Path, drops: int) -> bytes:
@@ -108,8 +107,7 @@ def members(repo: str | Path, results: str | Path) -> list[Member]:
     for name, path in found.items():
         if not path.is_file():
             raise DistributionError(f"{path}: missing (the archive's {name})")
-    resources = json.loads((results / PACKAGE_FILE).read_text())["resources"]
-    drops = sum(resource["name"].startswith("trajectory-") for resource in resources)
+    drops = sum(name.startswith("results/trajectories/") for name in found)
     built = {name: path.read_bytes() for name, path in found.items()}
     built["README.md"] = readme(repo, drops)
     sums = "".join(f"{hashlib.sha256(data).hexdigest()}  {name}\n" for name, data in sorted(built.items()))

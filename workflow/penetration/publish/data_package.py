@@ -11,7 +11,6 @@ cannot drift from the data.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +21,7 @@ import pandas as pd
 from penetration import vocabulary
 from penetration.release import VERSION
 from penetration.runtime import atomic_path, file_entry
+from penetration.simulation.identity import sha256_of
 from penetration.vocabulary import Column
 
 PACKAGE_FILE = "datapackage.json"
@@ -119,11 +119,6 @@ def resource(root: Path, table: Table) -> dict:
     return described
 
 
-def settings_sha256(settings: dict) -> str:
-    """sha256 of the config sections as canonical JSON (sorted keys), the provenance's config hash."""
-    return hashlib.sha256(json.dumps(settings, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
-
-
 def engine_versions(metadata: Sequence[dict]) -> list[str]:
     """Every engine version the beds' and drops' metadata name (keys ending in _version)."""
     return sorted({value for meta in metadata for key, value in meta.items() if key.endswith("_version")})
@@ -146,7 +141,7 @@ def package(root: str | Path, name: str, title: str, description: str, tables: S
         "provenance": {
             "workflow_version": VERSION,
             "config_sections": sorted(settings),
-            "config_sha256": settings_sha256(settings),
+            "config_sha256": sha256_of(settings),
             "engine_versions": engine_versions(metadata),
             "bed_seeds": dict(sorted(bed_seeds.items())),
         },

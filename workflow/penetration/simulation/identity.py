@@ -52,7 +52,12 @@ def settle_settings(config: dict) -> dict:
                            omit=["simulation.drop_timestep_s", "liggghts.hooke_constants", "simulation.engine"])
 
 
+def sha256_of(value) -> str:
+    """The sha256 (hex) of JSON-able settings as canonical JSON: sorted keys, no spaces."""
+    text = json.dumps(canonical(value), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def digest(value) -> str:
     """A short stable digest of JSON-able settings (hex, DIGEST_LENGTH characters)."""
-    text = json.dumps(canonical(value), sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:DIGEST_LENGTH]
+    return sha256_of(value)[:DIGEST_LENGTH]
